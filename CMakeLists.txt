@@ -1,0 +1,72 @@
+cmake_minimum_required(VERSION 3.25)
+project(Edelweiss VERSION 0.1 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(EDELWEISS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(EDELWEISS_TESTS "Build the tests" ON)
+option(EDELWEISS_BENCH "Build the benchmarks" ON)
+
+if(EDELWEISS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(glfw3 3.3 REQUIRED)
+find_package(glm REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(meshoptimizer REQUIRED)
+find_package(nlohmann_json REQUIRED)
+# OpenImageIO through pkg-config: Debian 12's CMake config names /usr/include/opencv4, which
+# exists only with libopencv-dev installed.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+
+set(EDELWEISS_FONT "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf" CACHE FILEPATH "Overlay font (fonts-dejavu-core)")
+
+add_library(edelweiss_core STATIC
+  src/gl/gl.cpp
+  src/gl/context.cpp
+  src/gl/shader.cpp
+  src/gl/profiler.cpp
+  src/render_graph.cpp
+  src/mesh.cpp
+  src/scene.cpp
+  src/shading.cpp
+  src/renderer.cpp
+  src/image_io.cpp
+  src/ui.cpp
+  passes/shadow.cpp
+  passes/gbuffer.cpp
+  passes/lighting.cpp
+  passes/bloom.cpp
+  passes/tonemap.cpp
+  passes/overlay.cpp
+)
+target_include_directories(edelweiss_core PUBLIC src passes shaders ${CMAKE_SOURCE_DIR})
+target_compile_definitions(edelweiss_core PUBLIC
+  EDELWEISS_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders"
+  EDELWEISS_FONT="${EDELWEISS_FONT}"
+  GLM_FORCE_XYZW_ONLY)
+target_compile_options(edelweiss_core PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(edelweiss_core PUBLIC
+  PkgConfig::EPOXY PkgConfig::EGL PkgConfig::IMGUI glfw glm::glm
+  PkgConfig::OIIO OpenEXR::OpenEXR TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer
+  nlohmann_json::nlohmann_json)
+
+add_executable(edelweiss src/main.cpp)
+target_compile_options(edelweiss PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(edelweiss PRIVATE edelweiss_core CLI11::CLI11)
+
+if(EDELWEISS_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

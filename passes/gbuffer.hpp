@@ -1,0 +1,46 @@
+// Geometry pass. Reads: the draw list and the camera. Writes the G-buffer: GBuffer.Albedo,
+// GBuffer.Normal, GBuffer.Specular (colour attachments, in the MRT slots of kGBufferChannels) and
+// GBuffer.Depth. Lighting then runs once per pixel, not once per drawn fragment.
+// The channel table below is the only description of the layout: the attachments, the GLSL
+// output locations (GBUFFER_*_SLOT) and the debug views are all derived from it.
+#pragma once
+#include <span>
+#include <string>
+
+#include "render_graph.hpp"
+#include "scene.hpp"
+
+namespace ew {
+
+struct GBufferChannel {
+  const char* name;
+  GLenum format;
+  int slot;  // MRT location; -1 for the depth attachment
+  const char* contents;
+};
+
+inline constexpr GBufferChannel kGBufferChannels[] = {
+    {"GBuffer.Albedo", GL_SRGB8_ALPHA8, 0, "rgb: base colour (stored sRGB-encoded, read back linear), a: 1"},
+    {"GBuffer.Normal", GL_RGBA16F, 1, "xyz: world-space unit normal, w: 0"},
+    {"GBuffer.Specular", GL_RG8, 2, "r: specular intensity, g: shininess / 256"},
+    {"GBuffer.Depth", GL_DEPTH_COMPONENT32F, -1, "window-space depth, 1 = nothing drawn"},
+};
+
+// "#define GBUFFER_ALBEDO_SLOT 0\n..." for every colour channel.
+std::string gbufferDefines();
+
+struct GBufferOut {
+  TexId albedo, normal, specular, depth;
+};
+
+class GBufferPass {
+public:
+  GBufferPass();
+  GBufferOut add(RenderGraph& graph, const FrameInputs& frame, std::span<const DrawItem> items);
+
+private:
+  gl::Program program_;
+  GLint uViewProj_, uModel_, uNormalMatrix_, uAlbedo_, uSpecular_, uShininess_, uChecker_;
+};
+
+}  // namespace ew

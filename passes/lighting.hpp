@@ -1,0 +1,28 @@
+// Lighting pass. Reads: the G-buffer (texel by texel), Shadow.Depth through a comparison
+// sampler, the camera and the light. Writes: Lighting.HDR (RGBA16F), linear radiance that is
+// free to exceed 1 so bloom has something to find. Blinn-Phong with ambient and distance
+// attenuation; the shadow term is 3x3 PCF and scales only the direct light.
+#pragma once
+#include "gbuffer.hpp"
+#include "fullscreen.hpp"
+
+namespace ew {
+
+struct LightingSettings {
+  float shadowBias = 0.0f;     // shadow-map depth units; the shadow pass's polygon offset does most
+  float normalOffset = 0.02f;  // metres along the normal before the shadow lookup
+};
+
+class LightingPass {
+public:
+  LightingPass();
+  TexId add(RenderGraph& graph, const GBufferOut& gbuffer, TexId shadow, const FrameInputs& frame);
+  LightingSettings settings;
+
+private:
+  gl::Program program_;
+  gl::Sampler shadowSampler_;
+  FullscreenTriangle triangle_{"Lighting.Triangle"};
+};
+
+}  // namespace ew

@@ -1,0 +1,27 @@
+// Overlay. Reads: Dear ImGui's draw lists for this frame (text, panels) and its font atlas.
+// Writes: over Tonemap.LDR, alpha-blended, so the PNG a headless run writes shows what the
+// window shows. Our own renderer for ImDrawData rather than imgui_impl_opengl3, so the overlay
+// goes through the same GL layer as every pass: labelled objects, a debug group, a timer, and
+// no GL loader of its own (headless EGL has no GLX to load from).
+#pragma once
+#include <imgui.h>
+
+#include "render_graph.hpp"
+
+namespace ew {
+
+class OverlayPass {
+public:
+  OverlayPass();
+  void add(RenderGraph& graph, TexId target, const ImDrawData* draw);
+
+private:
+  void ensureFont();
+  gl::Program program_;
+  gl::VertexArray vao_;
+  gl::Buffer vertices_, indices_;
+  gl::Texture font_;
+  GLsizeiptr vertexCapacity_ = 0, indexCapacity_ = 0;
+};
+
+}  // namespace ew

@@ -1,0 +1,31 @@
+#include "tonemap.hpp"
+
+#include "common/bindings.h"
+#include "gl/shader.hpp"
+
+namespace ew {
+
+TonemapPass::TonemapPass()
+    : program_(buildProgram("Tonemap.Program", {{GL_VERTEX_SHADER, "common/fullscreen.vert"},
+                                                {GL_FRAGMENT_SHADER, "tonemap/tonemap.frag"}})) {}
+
+TexId TonemapPass::add(RenderGraph& graph, TexId hdr, TexId bloom) {
+  auto scope = graph.pass("Tonemap");
+  const TexId ldr = graph.texture("Tonemap.LDR", {GL_RGBA8, SizeRule::Full});
+  glBindFramebuffer(GL_FRAMEBUFFER, graph.framebuffer("Tonemap.FB", {ldr}));
+  const glm::ivec2 size = graph.size(ldr);
+  glViewport(0, 0, size.x, size.y);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_BLEND);
+  const GLuint p = program_.id();
+  glProgramUniform1f(p, glGetUniformLocation(p, "u_exposure"), settings.exposure);
+  glProgramUniform1f(p, glGetUniformLocation(p, "u_bloomStrength"), settings.bloomStrength);
+  glProgramUniform1i(p, glGetUniformLocation(p, "u_operator"), static_cast<int>(settings.op));
+  glBindTextureUnit(TEX_SOURCE, graph.glName(hdr));
+  glBindTextureUnit(TEX_BLOOM, graph.glName(bloom));
+  glUseProgram(p);
+  triangle_.draw();
+  return ldr;
+}
+
+}  // namespace ew

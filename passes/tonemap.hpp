@@ -1,0 +1,28 @@
+// Tonemap. Reads: Lighting.HDR and the blurred bloom (Bloom.BlurV, sampled bilinearly up to full
+// size). Writes: Tonemap.LDR (RGBA8), sRGB-encoded in the shader so the bytes are exactly what a
+// PNG or the window shows: (hdr + strength * bloom) * exposure -> operator -> sRGB.
+#pragma once
+#include "fullscreen.hpp"
+#include "render_graph.hpp"
+#include "shading.hpp"
+
+namespace ew {
+
+struct TonemapSettings {
+  float exposure = 1.0f;
+  float bloomStrength = 0.6f;
+  Tonemap op = Tonemap::Aces;
+};
+
+class TonemapPass {
+public:
+  TonemapPass();
+  TexId add(RenderGraph& graph, TexId hdr, TexId bloom);
+  TonemapSettings settings;
+
+private:
+  gl::Program program_;
+  FullscreenTriangle triangle_{"Tonemap.Triangle"};
+};
+
+}  // namespace ew

@@ -1,0 +1,34 @@
+// Binding points, attribute locations and enum values shared by GLSL and C++: both include this
+// file, so a number changes in one place only. Plain #defines, the subset both languages read.
+#ifndef EW_BINDINGS_H
+#define EW_BINDINGS_H
+
+// Mesh vertex attributes (src/mesh.hpp: Vertex).
+#define ATTR_POSITION 0
+#define ATTR_NORMAL 1
+#define ATTR_TANGENT 2
+#define ATTR_UV 3
+
+// Lighting pass inputs.
+#define TEX_GBUFFER_ALBEDO 0
+#define TEX_GBUFFER_NORMAL 1
+#define TEX_GBUFFER_SPECULAR 2
+#define TEX_GBUFFER_DEPTH 3
+#define TEX_SHADOW_DEPTH 4
+
+// Post-processing inputs.
+#define TEX_SOURCE 0
+#define TEX_BLOOM 1
+
+// Overlay.
+#define ATTR_OVERLAY_POSITION 0
+#define ATTR_OVERLAY_UV 1
+#define ATTR_OVERLAY_COLOR 2
+#define TEX_OVERLAY_FONT 0
+
+// Tonemap operators (TonemapSettings::Operator).
+#define TONEMAP_LINEAR 0
+#define TONEMAP_REINHARD 1
+#define TONEMAP_ACES 2
+
+#endif

@@ -1,0 +1,150 @@
+#include "gl/context.hpp"
+
+#include <epoxy/egl.h>
+#include <epoxy/gl.h>
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <vector>
+
+#include "gl/gl.hpp"
+
+namespace ew::gl {
+
+bool displayAvailable() {
+  const char* x = std::getenv("DISPLAY");
+  const char* w = std::getenv("WAYLAND_DISPLAY");
+  return (x && *x) || (w && *w);
+}
+
+namespace {
+bool hasExtension(const char* list, const char* name) {
+  if (!list) return false;
+  const size_t n = std::strlen(name);
+  for (const char* p = list; (p = std::strstr(p, name)); p += n)
+    if ((p == list || p[-1] == ' ') && (p[n] == ' ' || p[n] == '\0')) return true;
+  return false;
+}
+
+// The first EGL device that is real hardware, if the client supports device enumeration.
+EGLDisplay hardwareDeviceDisplay(const char* clientExts) {
+  if (!hasExtension(clientExts, "EGL_EXT_device_enumeration") ||
+      !hasExtension(clientExts, "EGL_EXT_platform_device"))
+    return EGL_NO_DISPLAY;
+  EGLDeviceEXT devices[16];
+  EGLint count = 0;
+  if (!eglQueryDevicesEXT(16, devices, &count)) return EGL_NO_DISPLAY;
+  for (EGLint i = 0; i < count; ++i) {
+    const char* exts = eglQueryDeviceStringEXT(devices[i], EGL_EXTENSIONS);
+    if (hasExtension(exts, "EGL_MESA_device_software")) continue;
+    EGLDisplay d = eglGetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
+    if (d != EGL_NO_DISPLAY) return d;
+  }
+  return EGL_NO_DISPLAY;
+}
+}  // namespace
+
+void Context::createEgl(bool preferDevice) {
+  // Only the EXT entry points: epoxy's core eglGetPlatformDisplay needs a display to exist first.
+  const char* clientExts = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+  if (!hasExtension(clientExts, "EGL_EXT_platform_base"))
+    throw ContextError("EGL: the client lacks EGL_EXT_platform_base (install libegl-mesa0)");
+
+  EGLDisplay display = preferDevice ? hardwareDeviceDisplay(clientExts) : EGL_NO_DISPLAY;
+  platform_ = "EGL device";
+  if (display == EGL_NO_DISPLAY) {
+    if (!hasExtension(clientExts, "EGL_MESA_platform_surfaceless"))
+      throw ContextError("EGL: no GPU device and no EGL_MESA_platform_surfaceless (install libegl-mesa0)");
+    display = eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+    platform_ = "EGL surfaceless";
+  }
+  EGLint major = 0, minor = 0;
+  if (display == EGL_NO_DISPLAY || !eglInitialize(display, &major, &minor))
+    throw ContextError("EGL: eglInitialize failed (error 0x" + std::to_string(eglGetError()) + ")");
+  eglDisplay_ = display;
+  if (!eglBindAPI(EGL_OPENGL_API)) throw ContextError("EGL: desktop OpenGL is not supported");
+
+  const EGLint configAttribs[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_SURFACE_TYPE, 0, EGL_NONE};
+  EGLConfig config = nullptr;
+  EGLint numConfigs = 0;
+  const char* displayExts = eglQueryString(display, EGL_EXTENSIONS);
+  if (!hasExtension(displayExts, "EGL_KHR_no_config_context") &&
+      (!eglChooseConfig(display, configAttribs, &config, 1, &numConfigs) || numConfigs < 1))
+    throw ContextError("EGL: no OpenGL config");
+  if (!hasExtension(displayExts, "EGL_KHR_surfaceless_context"))
+    throw ContextError("EGL: the display lacks EGL_KHR_surfaceless_context");
+
+  const EGLint contextAttribs[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
+                                   EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                                   EGL_CONTEXT_OPENGL_DEBUG, EGL_TRUE, EGL_NONE};
+  EGLContext ctx = eglCreateContext(display, config, EGL_NO_CONTEXT, contextAttribs);
+  if (ctx == EGL_NO_CONTEXT) throw ContextError("EGL: no OpenGL 4.5 core context on this driver");
+  eglContext_ = ctx;
+  if (!eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx))
+    throw ContextError("EGL: eglMakeCurrent failed");
+  platform_ += " (EGL " + std::to_string(major) + "." + std::to_string(minor) + ")";
+}
+
+void Context::createWindow(const ContextOptions& o) {
+  if (!glfwInit()) throw ContextError("GLFW: glfwInit failed (is DISPLAY right?)");
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  glfwWindowHint(GLFW_OPENGL_DEBUG_CONTEXT, o.debug ? GLFW_TRUE : GLFW_FALSE);
+  glfwWindowHint(GLFW_DEPTH_BITS, 0);  // the frame has its own depth buffer; the window only shows it
+  window_ = glfwCreateWindow(o.width, o.height, o.title.c_str(), nullptr, nullptr);
+  if (!window_) {
+    glfwTerminate();
+    throw ContextError("GLFW: no window with an OpenGL 4.5 core context");
+  }
+  glfwMakeContextCurrent(window_);
+  glfwSwapInterval(1);
+  platform_ = "GLFW window";
+}
+
+std::unique_ptr<Context> Context::create(const ContextOptions& o) {
+  std::unique_ptr<Context> c(new Context());
+  if (o.headless || !displayAvailable())
+    c->createEgl(true);
+  else
+    c->createWindow(o);
+  if (epoxy_gl_version() < 45) throw ContextError("OpenGL 4.5 is required, the driver gives " +
+                                                  std::to_string(epoxy_gl_version() / 10.0));
+  if (o.debug) installDebugCallback();
+  return c;
+}
+
+Context::~Context() {
+  if (window_) {
+    glfwDestroyWindow(window_);
+    glfwTerminate();
+  }
+  if (eglDisplay_) {
+    eglMakeCurrent(eglDisplay_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    if (eglContext_) eglDestroyContext(eglDisplay_, eglContext_);
+    eglTerminate(eglDisplay_);
+  }
+}
+
+std::string Context::renderer() const { return reinterpret_cast<const char*>(glGetString(GL_RENDERER)); }
+
+bool Context::softwareRenderer() const {
+  const std::string r = renderer();
+  return r.find("llvmpipe") != std::string::npos || r.find("softpipe") != std::string::npos ||
+         r.find("SWR") != std::string::npos;
+}
+
+void Context::framebufferSize(int& w, int& h) const {
+  if (window_) glfwGetFramebufferSize(window_, &w, &h);
+}
+
+void Context::swapBuffers() {
+  if (window_) glfwSwapBuffers(window_);
+}
+
+bool Context::shouldClose() const { return window_ && glfwWindowShouldClose(window_); }
+
+}  // namespace ew::gl

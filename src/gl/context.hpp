@@ -1,0 +1,55 @@
+// GL 4.5 core context creation: a GLFW window, or EGL with no window at all (Mesa's surfaceless
+// platform, or an EGL device such as an NVIDIA GPU without X). After create() returns, the rest
+// of the program does not care which it got.
+#pragma once
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+struct GLFWwindow;
+
+namespace ew::gl {
+
+struct ContextError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct ContextOptions {
+  bool headless = false;  // no window even when a display exists
+  int width = 1280, height = 720;
+  std::string title = "Edelweiss";
+  bool debug = true;
+};
+
+class Context {
+public:
+  // Throws ContextError with the reason when no GL 4.5 core context can be had.
+  static std::unique_ptr<Context> create(const ContextOptions& options);
+  ~Context();
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+
+  GLFWwindow* window() const { return window_; }  // null when headless
+  const std::string& platform() const { return platform_; }
+  std::string renderer() const;  // GL_RENDERER
+  bool softwareRenderer() const;  // llvmpipe, softpipe and their kin: timer queries lie there
+
+  void framebufferSize(int& width, int& height) const;
+  void swapBuffers();
+  bool shouldClose() const;
+
+private:
+  Context() = default;
+  void createEgl(bool preferDevice);
+  void createWindow(const ContextOptions& options);
+
+  GLFWwindow* window_ = nullptr;
+  void* eglDisplay_ = nullptr;
+  void* eglContext_ = nullptr;
+  std::string platform_;
+};
+
+// Whether a windowed context is possible here (an X or Wayland display is named).
+bool displayAvailable();
+
+}  // namespace ew::gl

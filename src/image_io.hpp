@@ -1,0 +1,23 @@
+// Images out: reading a render target back and writing it with OpenImageIO, through a temporary
+// file in the same directory that is renamed into place, so a failed write leaves no partial file.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "render_graph.hpp"
+
+namespace ew {
+
+struct Image8 {
+  int width = 0, height = 0;
+  std::vector<uint8_t> rgba;  // rows top-down, as image files store them
+};
+
+Image8 readbackLDR(const RenderGraph& graph, TexId ldr);
+
+// Returns false and sets `error` (naming the file) when the image cannot be written.
+bool writeImage(const std::filesystem::path& path, const Image8& image, std::string& error);
+
+}  // namespace ew

@@ -1,0 +1,164 @@
+// edelweiss: the one executable. `frame` renders frames and writes the last as an image; `tour`
+// flies the camera (until the museum tour exists: an orbit of the test room), in a window when
+// there is a display, or headless, writing a PNG per stop.
+#include <CLI/CLI.hpp>
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <glm/gtc/constants.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "gl/context.hpp"
+#include "gl/shader.hpp"
+#include "image_io.hpp"
+#include "renderer.hpp"
+#include "ui.hpp"
+
+namespace {
+
+struct Options {
+  bool headless = false, stats = false, overlay = true;
+  int width = 1280, height = 720;
+  float exposure = 1.0f;
+  std::string tonemap = "aces";
+  std::string out;
+  int frames = 0;
+  double seconds = 0;
+};
+
+void printStats(const ew::gl::Profiler& p, int width, int height) {
+  std::printf("per-pass times at %dx%d (%s, mean of %d frames):\n", width, height, p.modeName(),
+              p.passes().empty() ? 0 : p.figure(p.passes().front()).samples);
+  double total = 0;
+  for (const auto& pass : p.passes()) {
+    total += p.figure(pass).meanMs;
+    std::printf("  %-10s %8.3f ms\n", pass.c_str(), p.figure(pass).meanMs);
+  }
+  std::printf("  %-10s %8.3f ms\n", "frame", total);
+}
+
+// The test room's stand-in for the tour: a slow orbit around the centre at eye height 3.2 m.
+ew::Camera orbitCamera(const ew::Scene& scene, float angle) {
+  ew::Camera c = scene.camera;
+  c.position = {8.5f * std::cos(angle), 3.2f, 5.5f * std::sin(angle)};
+  return c;
+}
+
+int run(const std::string& command, const Options& o) {
+  ew::gl::ContextOptions co;
+  co.headless = o.headless;
+  co.width = o.width;
+  co.height = o.height;
+  auto context = ew::gl::Context::create(co);
+  const bool windowed = context->window() != nullptr;
+  std::fprintf(stderr, "edelweiss: %s on %s\n", context->renderer().c_str(), context->platform().c_str());
+
+  ew::Renderer renderer(context->softwareRenderer() ? ew::gl::Profiler::Mode::CpuSync : ew::gl::Profiler::Mode::GpuQuery);
+  renderer.tonemap.settings.exposure = o.exposure;
+  if (!ew::parseTonemap(o.tonemap, renderer.tonemap.settings.op))
+    throw std::runtime_error("unknown tonemap operator '" + o.tonemap + "' (linear, reinhard, aces)");
+  const ew::Scene scene = ew::makeTestScene();
+  ew::Ui ui(context->window());
+  ew::UiInfo info{scene.name, "", 1.0f, context->renderer(), context->platform(), &renderer.graph.profiler()};
+
+  const auto write = [&](ew::TexId ldr, const std::filesystem::path& path) {
+    std::string error;
+    if (!ew::writeImage(path, ew::readbackLDR(renderer.graph, ldr), error)) throw std::runtime_error(error);
+    std::fprintf(stderr, "edelweiss: wrote %s\n", path.c_str());
+  };
+  const auto frame = [&](const ew::Camera& camera, int w, int h, float dt) {
+    const ImDrawData* overlay = o.overlay ? ui.build(info, w, h, dt) : nullptr;
+    return renderer.render(scene, camera, w, h, overlay);
+  };
+
+  if (command == "frame") {
+    const int frames = std::max(o.frames, 1);
+    ew::TexId ldr;
+    for (int i = 0; i < frames; ++i) {
+      ldr = frame(scene.camera, o.width, o.height, 1.0f / 60.0f);
+      if (windowed) {
+        renderer.present(ldr, o.width, o.height);
+        context->swapBuffers();
+        glfwPollEvents();
+      }
+    }
+    renderer.graph.profiler().collect(true);
+    if (!o.out.empty() && ldr.valid()) write(ldr, o.out);
+  } else if (!windowed) {  // headless tour: one PNG per stop around the orbit
+    const int stops = o.frames > 0 ? o.frames : 6;
+    const std::filesystem::path dir = o.out.empty() ? "tour" : o.out;
+    std::filesystem::create_directories(dir);
+    for (int i = 0; i < stops; ++i) {
+      const float angle = glm::two_pi<float>() * static_cast<float>(i) / static_cast<float>(stops) + 0.6f;
+      info.label = "Test room: shadow map with 3x3 PCF, HDR bloom";
+      char name[32];
+      std::snprintf(name, sizeof name, "tour_%03d.png", i);
+      write(frame(orbitCamera(scene, angle), o.width, o.height, 1.0f), dir / name);
+    }
+    renderer.graph.profiler().collect(true);
+  } else {  // windowed tour: until the window closes (or --seconds pass)
+    const auto start = std::chrono::steady_clock::now();
+    auto last = start;
+    while (!context->shouldClose()) {
+      glfwPollEvents();
+      const auto now = std::chrono::steady_clock::now();
+      const double t = std::chrono::duration<double>(now - start).count();
+      const float dt = std::chrono::duration<float>(now - last).count();
+      last = now;
+      if (o.seconds > 0 && t > o.seconds) break;
+      int w = 0, h = 0;
+      context->framebufferSize(w, h);
+      if (w <= 0 || h <= 0) {  // minimised: nothing to draw into
+        glfwWaitEventsTimeout(0.1);
+        continue;
+      }
+      info.label = "Test room: shadow map with 3x3 PCF, HDR bloom";
+      info.labelAlpha = static_cast<float>(std::min(t / 2.0, 1.0));  // fade in
+      const ew::TexId ldr = frame(orbitCamera(scene, 0.6f + 0.15f * static_cast<float>(t)), w, h, dt);
+      renderer.present(ldr, w, h);
+      context->swapBuffers();
+    }
+  }
+  if (o.stats) printStats(renderer.graph.profiler(), o.width, o.height);
+  if (const int errors = ew::gl::debugErrorCount(); errors > 0) {
+    std::fprintf(stderr, "edelweiss: %d GL errors (see the log above)\n", errors);
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Edelweiss: a deferred renderer's museum tour"};
+  app.fallthrough();  // global options may also follow the subcommand
+  Options o;
+  app.add_flag("--headless", o.headless, "No window, even with a display (EGL)");
+  app.add_option("--width", o.width, "Frame width in pixels")->check(CLI::Range(1, 16384));
+  app.add_option("--height", o.height, "Frame height in pixels")->check(CLI::Range(1, 16384));
+  app.add_flag("--stats", o.stats, "Print per-pass times at the end");
+  app.add_option("--exposure", o.exposure, "Exposure multiplier before tonemapping")->check(CLI::PositiveNumber);
+  app.add_option("--tonemap", o.tonemap, "Tonemap operator: linear, reinhard or aces");
+  bool noOverlay = false;
+  app.add_flag("--no-overlay", noOverlay, "Leave out the text overlay");
+
+  auto* frame = app.add_subcommand("frame", "Render frames; write the last one");
+  frame->add_option("--out", o.out, "Image file to write (PNG, EXR, ... by extension)");
+  frame->add_option("--frames", o.frames, "How many frames to render (default 1)")->check(CLI::Range(1, 100000));
+  auto* tour = app.add_subcommand("tour", "Fly the tour (now: an orbit of the test room)");
+  tour->add_option("--out", o.out, "Headless: directory for the PNGs (default ./tour)");
+  tour->add_option("--frames", o.frames, "Headless: how many stops to write (default 6)")->check(CLI::Range(1, 10000));
+  tour->add_option("--seconds", o.seconds, "Windowed: close after this many seconds");
+  app.require_subcommand(0, 1);
+  CLI11_PARSE(app, argc, argv);
+  o.overlay = !noOverlay;
+  const std::string command = app.got_subcommand(frame) ? "frame" : "tour";
+  try {
+    return run(command, o);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "edelweiss: %s\n", e.what());
+    return 1;
+  }
+}

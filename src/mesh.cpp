@@ -1,0 +1,134 @@
+#include "mesh.hpp"
+
+#include <glm/gtc/constants.hpp>
+
+#include <array>
+#include <string>
+
+#include "common/bindings.h"
+
+namespace ew {
+
+void computeTangents(MeshData& mesh) {
+  const size_t n = mesh.vertices.size();
+  std::vector<glm::vec3> tan(n, glm::vec3(0.0f)), bitan(n, glm::vec3(0.0f));
+  for (size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
+    const uint32_t ia = mesh.indices[i], ib = mesh.indices[i + 1], ic = mesh.indices[i + 2];
+    const Vertex &a = mesh.vertices[ia], &b = mesh.vertices[ib], &c = mesh.vertices[ic];
+    const glm::vec3 e1 = b.position - a.position, e2 = c.position - a.position;
+    const glm::vec2 d1 = b.uv - a.uv, d2 = c.uv - a.uv;
+    const float det = d1.x * d2.y - d2.x * d1.y;
+    if (std::abs(det) < 1e-12f) continue;
+    const float r = 1.0f / det;
+    // Not normalised: larger triangles weigh more, which is what the area-weighted average wants.
+    const glm::vec3 t = (e1 * d2.y - e2 * d1.y) * r;
+    const glm::vec3 bt = (e2 * d1.x - e1 * d2.x) * r;
+    for (uint32_t v : {ia, ib, ic}) {
+      tan[v] += t;
+      bitan[v] += bt;
+    }
+  }
+  for (size_t v = 0; v < n; ++v) {
+    Vertex& vx = mesh.vertices[v];
+    const glm::vec3 nrm = vx.normal;
+    glm::vec3 t = tan[v] - nrm * glm::dot(nrm, tan[v]);
+    if (glm::dot(t, t) < 1e-12f) {  // no uv gradient: any direction in the tangent plane
+      const glm::vec3 helper = std::abs(nrm.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+      t = glm::cross(helper, nrm);
+    }
+    t = glm::normalize(t);
+    const float w = glm::dot(glm::cross(nrm, t), bitan[v]) < 0.0f ? -1.0f : 1.0f;
+    vx.tangent = glm::vec4(t, w);
+  }
+}
+
+BoundingSphere computeBoundingSphere(const std::vector<Vertex>& vertices) {
+  if (vertices.empty()) return {};
+  glm::vec3 lo = vertices[0].position, hi = lo;
+  for (const auto& v : vertices) {
+    lo = glm::min(lo, v.position);
+    hi = glm::max(hi, v.position);
+  }
+  BoundingSphere s{(lo + hi) * 0.5f, 0.0f};
+  for (const auto& v : vertices) s.radius = std::max(s.radius, glm::distance(s.center, v.position));
+  return s;
+}
+
+MeshData makeBox(glm::vec3 h, bool inward) {
+  MeshData m;
+  // Each face: outward normal, and the two in-plane axes (u, v) with u x v = normal.
+  struct Face { glm::vec3 n, u, v; };
+  const std::array<Face, 6> faces{{
+      {{1, 0, 0}, {0, 0, -1}, {0, 1, 0}}, {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}},
+      {{0, 1, 0}, {1, 0, 0}, {0, 0, -1}}, {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
+      {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}},  {{0, 0, -1}, {-1, 0, 0}, {0, 1, 0}},
+  }};
+  for (const Face& f0 : faces) {
+    Face f = f0;
+    if (inward) {  // seen from inside: flip the normal and one axis to keep u x v = n
+      f.n = -f.n;
+      f.u = -f.u;
+    }
+    const glm::vec3 extentU = glm::abs(f.u) * h, extentV = glm::abs(f.v) * h;
+    const float su = glm::length(extentU), sv = glm::length(extentV);
+    const glm::vec3 centre = (inward ? -f.n : f.n) * h;
+    const auto base = static_cast<uint32_t>(m.vertices.size());
+    for (int j = 0; j < 4; ++j) {
+      const float a = (j == 1 || j == 2) ? 1.0f : -1.0f, b = (j >= 2) ? 1.0f : -1.0f;
+      const glm::vec3 p = centre + f.u * (a * su) + f.v * (b * sv);
+      m.vertices.push_back({p, f.n, glm::vec4(0), glm::vec2((a + 1) * su, (b + 1) * sv)});
+    }
+    for (uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) m.indices.push_back(base + i);
+  }
+  computeTangents(m);
+  return m;
+}
+
+MeshData makeSphere(float radius, int slices, int stacks) {
+  MeshData m;
+  for (int j = 0; j <= stacks; ++j) {
+    const float v = static_cast<float>(j) / stacks, theta = v * glm::pi<float>();
+    for (int i = 0; i <= slices; ++i) {
+      const float u = static_cast<float>(i) / slices, phi = u * glm::two_pi<float>();
+      const glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi));
+      m.vertices.push_back({n * radius, n, glm::vec4(0), glm::vec2(u * 2.0f * glm::pi<float>() * radius, (1 - v) * glm::pi<float>() * radius)});
+    }
+  }
+  const auto row = static_cast<uint32_t>(slices + 1);
+  for (int j = 0; j < stacks; ++j)
+    for (int i = 0; i < slices; ++i) {
+      const uint32_t a = j * row + i, b = a + 1, c = a + row, d = c + 1;
+      if (j != 0) m.indices.insert(m.indices.end(), {a, c, b});
+      if (j != stacks - 1) m.indices.insert(m.indices.end(), {b, c, d});
+    }
+  computeTangents(m);
+  return m;
+}
+
+GpuMesh::GpuMesh(const MeshData& data, std::string_view name)
+    : vao_(gl::createVertexArray(std::string(name) + ".VAO")),
+      vertices_(gl::createBuffer(std::string(name) + ".Vertices")),
+      indices_(gl::createBuffer(std::string(name) + ".Indices")),
+      indexCount_(static_cast<GLsizei>(data.indices.size())),
+      bounds_(computeBoundingSphere(data.vertices)) {
+  glNamedBufferStorage(vertices_.id(), static_cast<GLsizeiptr>(data.vertices.size() * sizeof(Vertex)), data.vertices.data(), 0);
+  glNamedBufferStorage(indices_.id(), static_cast<GLsizeiptr>(data.indices.size() * sizeof(uint32_t)), data.indices.data(), 0);
+  glVertexArrayVertexBuffer(vao_.id(), 0, vertices_.id(), 0, sizeof(Vertex));
+  glVertexArrayElementBuffer(vao_.id(), indices_.id());
+  const auto attrib = [&](GLuint loc, GLint size, GLuint offset) {
+    glEnableVertexArrayAttrib(vao_.id(), loc);
+    glVertexArrayAttribFormat(vao_.id(), loc, size, GL_FLOAT, GL_FALSE, offset);
+    glVertexArrayAttribBinding(vao_.id(), loc, 0);
+  };
+  attrib(ATTR_POSITION, 3, offsetof(Vertex, position));
+  attrib(ATTR_NORMAL, 3, offsetof(Vertex, normal));
+  attrib(ATTR_TANGENT, 4, offsetof(Vertex, tangent));
+  attrib(ATTR_UV, 2, offsetof(Vertex, uv));
+}
+
+void GpuMesh::draw() const {
+  glBindVertexArray(vao_.id());
+  glDrawElements(GL_TRIANGLES, indexCount_, GL_UNSIGNED_INT, nullptr);
+}
+
+}  // namespace ew

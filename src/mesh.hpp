@@ -1,0 +1,58 @@
+// Mesh data on the CPU (vertices with tangents, indices, bounding sphere), the shapes of the test
+// scene, and the GPU copy a pass draws. computeTangents is the one tangent function: the asset
+// baker and the renderer both use it.
+#pragma once
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "gl/gl.hpp"
+
+namespace ew {
+
+struct Vertex {
+  glm::vec3 position;
+  glm::vec3 normal;
+  glm::vec4 tangent;  // xyz along +u, w = handedness: bitangent = w * cross(normal, tangent)
+  glm::vec2 uv;
+};
+static_assert(sizeof(Vertex) == 48, "the vertex layout is part of the binary mesh format");
+
+struct BoundingSphere {
+  glm::vec3 center{0.0f};
+  float radius = 0.0f;
+};
+
+struct MeshData {
+  std::vector<Vertex> vertices;
+  std::vector<uint32_t> indices;  // triangles, counter-clockwise seen from the front
+};
+
+// Per-vertex tangents from the uv layout (Lengyel): accumulated over the triangles, made
+// orthogonal to the normal, handedness in w. Vertices without a usable uv gradient get any
+// unit vector orthogonal to the normal.
+void computeTangents(MeshData& mesh);
+BoundingSphere computeBoundingSphere(const std::vector<Vertex>& vertices);
+
+// An axis-aligned box centred on the origin; `inward` turns the faces to the inside (a room).
+// uv is in metres on each face, so materials tile at the same scale everywhere.
+MeshData makeBox(glm::vec3 halfExtent, bool inward = false);
+MeshData makeSphere(float radius, int slices, int stacks);
+
+class GpuMesh {
+public:
+  GpuMesh(const MeshData& data, std::string_view name);
+  void draw() const;
+  const BoundingSphere& bounds() const { return bounds_; }
+  GLsizei indexCount() const { return indexCount_; }
+
+private:
+  gl::VertexArray vao_;
+  gl::Buffer vertices_, indices_;
+  GLsizei indexCount_ = 0;
+  BoundingSphere bounds_;
+};
+
+}  // namespace ew

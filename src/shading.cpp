@@ -1,0 +1,94 @@
+#include "shading.hpp"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace ew {
+
+LightView fitShadowFrustum(const PointLight& light, const Aabb& room) {
+  const glm::vec3 p = light.position;
+  // The widest angle from straight down to any room corner below the light, per axis.
+  const float depth = p.y - room.min.y;
+  const float reach = std::max({p.x - room.min.x, room.max.x - p.x, p.z - room.min.z, room.max.z - p.z});
+  LightView v;
+  v.fovY = 2.0f * std::atan2(reach, depth);
+  v.nearZ = 0.05f;
+  // The far plane is a depth along the view axis, not a radius: the floor is the deepest thing.
+  v.farZ = 1.01f * depth;
+  v.view = glm::lookAt(p, p - glm::vec3(0, 1, 0), glm::vec3(0, 0, -1));
+  v.proj = glm::perspective(v.fovY, 1.0f, v.nearZ, v.farZ);
+  v.viewProj = v.proj * v.view;
+  return v;
+}
+
+std::array<float, 3> gaussianWeights5(float sigma) {
+  std::array<float, 3> w{};
+  float sum = 0.0f;
+  for (int i = 0; i < 3; ++i) {
+    w[i] = std::exp(-static_cast<float>(i * i) / (2.0f * sigma * sigma));
+    sum += i == 0 ? w[i] : 2.0f * w[i];
+  }
+  for (float& x : w) x /= sum;
+  return w;
+}
+
+float luminance(glm::vec3 c) { return glm::dot(c, glm::vec3(0.2126f, 0.7152f, 0.0722f)); }
+
+glm::vec3 brightPass(glm::vec3 c, float threshold) {
+  const float l = luminance(c);
+  return c * (std::max(l - threshold, 0.0f) / std::max(l, 1e-4f));
+}
+
+glm::vec3 tonemap(glm::vec3 x, Tonemap op) {
+  switch (op) {
+    case Tonemap::Reinhard: return x / (1.0f + x);
+    case Tonemap::Aces:
+      return glm::clamp((x * (2.51f * x + 0.03f)) / (x * (2.43f * x + 0.59f) + 0.14f), 0.0f, 1.0f);
+    case Tonemap::Linear: break;
+  }
+  return glm::clamp(x, 0.0f, 1.0f);
+}
+
+const char* tonemapName(Tonemap op) {
+  switch (op) {
+    case Tonemap::Linear: return "linear";
+    case Tonemap::Reinhard: return "reinhard";
+    case Tonemap::Aces: return "aces";
+  }
+  return "?";
+}
+
+bool parseTonemap(std::string_view name, Tonemap& op) {
+  for (Tonemap t : {Tonemap::Linear, Tonemap::Reinhard, Tonemap::Aces})
+    if (name == tonemapName(t)) {
+      op = t;
+      return true;
+    }
+  return false;
+}
+
+float srgbEncode(float c) {
+  c = std::clamp(c, 0.0f, 1.0f);
+  return c < 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+}
+
+float srgbDecode(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
+
+glm::vec3 shadePoint(glm::vec3 P, glm::vec3 N, glm::vec3 albedo, float specular, float shininess,
+                     glm::vec3 cameraPos, const PointLight& light, glm::vec3 ambient, float shadow) {
+  const glm::vec3 toLight = light.position - P;
+  const float d = glm::length(toLight);
+  const glm::vec3 L = toLight / d;
+  const glm::vec3 V = glm::normalize(cameraPos - P);
+  const glm::vec3 H = glm::normalize(L + V);
+  const float ndl = std::max(glm::dot(N, L), 0.0f);
+  const glm::vec3 a = light.attenuation;
+  const float att = 1.0f / (a.x + a.y * d + a.z * d * d);
+  const float spec = ndl > 0.0f ? specular * std::pow(std::max(glm::dot(N, H), 0.0f), shininess) : 0.0f;
+  const glm::vec3 direct = (albedo * ndl + glm::vec3(spec)) * light.color * (light.intensity * att);
+  return ambient * albedo + shadow * direct;
+}
+
+}  // namespace ew

@@ -1,0 +1,96 @@
+#include "ui.hpp"
+
+#include <imgui.h>
+#include <backends/imgui_impl_glfw.h>
+
+#include <cstdio>
+#include <filesystem>
+
+namespace ew {
+
+Ui::Ui(GLFWwindow* window) : window_(window) {
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;  // nothing to remember between runs
+  io.LogFilename = nullptr;
+  if (std::filesystem::is_regular_file(EDELWEISS_FONT)) {
+    io.Fonts->AddFontFromFileTTF(EDELWEISS_FONT, 17.0f);
+  } else {
+    std::fprintf(stderr, "overlay: font %s not found (package fonts-dejavu-core); using ImGui's built-in font\n",
+                 EDELWEISS_FONT);
+    io.Fonts->AddFontDefault();
+  }
+  // Build the atlas now: NewFrame insists on it; the overlay pass uploads it on first use.
+  unsigned char* pixels = nullptr;
+  int w = 0, h = 0;
+  io.Fonts->GetTexDataAsAlpha8(&pixels, &w, &h);
+  ImGui::StyleColorsDark();
+  if (window_) ImGui_ImplGlfw_InitForOpenGL(window_, true);
+}
+
+Ui::~Ui() {
+  if (window_) ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+}
+
+const ImDrawData* Ui::build(const UiInfo& info, int width, int height, float dt) {
+  // ImGui sizes auto-resized windows on their first frame and shows them from the second; a
+  // headless run may have only one frame, so the very first one is built twice.
+  if (ImGui::GetFrameCount() == 0) {
+    layout(info, width, height, dt);
+    ImGui::EndFrame();
+  }
+  layout(info, width, height, dt);
+  ImGui::Render();
+  return ImGui::GetDrawData();
+}
+
+void Ui::layout(const UiInfo& info, int width, int height, float dt) {
+  ImGuiIO& io = ImGui::GetIO();
+  if (window_) {
+    ImGui_ImplGlfw_NewFrame();  // display size, HiDPI scale, input
+  } else {
+    io.DisplaySize = ImVec2(static_cast<float>(width), static_cast<float>(height));
+    io.DisplayFramebufferScale = ImVec2(1, 1);
+  }
+  io.DeltaTime = dt > 0.0f ? dt : 1.0f / 60.0f;
+  ImGui::NewFrame();
+
+  const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+                                 ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
+                                 ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoMove;
+  ImGui::SetNextWindowPos(ImVec2(10, 10));
+  ImGui::SetNextWindowBgAlpha(0.55f);
+  if (ImGui::Begin("Stats", nullptr, fixed)) {
+    ImGui::Text("Edelweiss - %s", info.title.c_str());
+    ImGui::TextDisabled("%s, %s", info.renderer.c_str(), info.platform.c_str());
+    ImGui::TextDisabled("%d x %d", width, height);
+    if (info.profiler && !info.profiler->passes().empty()) {
+      ImGui::Separator();
+      double total = 0;
+      for (const auto& pass : info.profiler->passes()) {
+        const double ms = info.profiler->figure(pass).meanMs;
+        total += ms;
+        ImGui::Text("%-10s %7.2f ms", pass.c_str(), ms);
+      }
+      ImGui::Text("%-10s %7.2f ms", "frame", total);
+      ImGui::TextDisabled("(%s)", info.profiler->modeName());
+    }
+  }
+  ImGui::End();
+
+  if (!info.label.empty() && info.labelAlpha > 0.0f) {
+    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f, io.DisplaySize.y - 40.0f), 0, ImVec2(0.5f, 1.0f));
+    ImGui::SetNextWindowBgAlpha(0.45f * info.labelAlpha);
+    ImGui::PushStyleVar(ImGuiStyleVar_Alpha, info.labelAlpha);
+    if (ImGui::Begin("Label", nullptr, fixed)) {
+      ImGui::SetWindowFontScale(1.6f);
+      ImGui::TextUnformatted(info.label.c_str());
+    }
+    ImGui::End();
+    ImGui::PopStyleVar();
+  }
+}
+
+}  // namespace ew

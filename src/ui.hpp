@@ -1,0 +1,36 @@
+// The overlay's content, built with Dear ImGui each frame: the scene and effect label, the
+// renderer and platform, and the per-pass times. With a window, ImGui's GLFW backend feeds it
+// input; headless, it gets only the frame size and time.
+#pragma once
+#include <string>
+
+#include "gl/profiler.hpp"
+
+struct GLFWwindow;
+struct ImDrawData;
+
+namespace ew {
+
+struct UiInfo {
+  std::string title;  // e.g. the scene name
+  std::string label;  // the effect being shown, faded in
+  float labelAlpha = 1.0f;
+  std::string renderer, platform;
+  const gl::Profiler* profiler = nullptr;
+};
+
+class Ui {
+public:
+  explicit Ui(GLFWwindow* window);  // null when headless
+  ~Ui();
+  Ui(const Ui&) = delete;
+  Ui& operator=(const Ui&) = delete;
+  // Builds this frame's overlay for a target of width x height pixels.
+  const ImDrawData* build(const UiInfo& info, int width, int height, float dt);
+
+private:
+  void layout(const UiInfo& info, int width, int height, float dt);  // NewFrame and the windows
+  GLFWwindow* window_;
+};
+
+}  // namespace ew
