@@ -55,7 +55,6 @@ GBufferOut GBufferPass::add(RenderGraph& graph, const FrameInputs& frame, std::s
   glDepthMask(GL_TRUE);
   glEnable(GL_CULL_FACE);
   glCullFace(GL_BACK);
-  glEnable(GL_FRAMEBUFFER_SRGB);  // GBuffer.Albedo is an sRGB format: encode on write
   glUseProgram(program_.id());
   const GLuint p = program_.id();
   glProgramUniformMatrix4fv(p, uViewProj_, 1, GL_FALSE, glm::value_ptr(frame.viewProj));
@@ -69,7 +68,6 @@ GBufferOut GBufferPass::add(RenderGraph& graph, const FrameInputs& frame, std::s
     glProgramUniform1f(p, uChecker_, item.material.checker);
     item.mesh->draw();
   }
-  glDisable(GL_FRAMEBUFFER_SRGB);
   glDisable(GL_CULL_FACE);
   return {colour[0], colour[1], colour[2], depth};
 }

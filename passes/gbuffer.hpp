@@ -20,7 +20,9 @@ struct GBufferChannel {
 };
 
 inline constexpr GBufferChannel kGBufferChannels[] = {
-    {"GBuffer.Albedo", GL_SRGB8_ALPHA8, 0, "rgb: base colour (stored sRGB-encoded, read back linear), a: 1"},
+    // Linear 10-bit rather than sRGB8: exact to decode everywhere (llvmpipe's sRGB decode is an
+    // approximation, up to 2% off), and 4x finer than linear 8-bit in the darks.
+    {"GBuffer.Albedo", GL_RGB10_A2, 0, "rgb: linear base colour, a: 1"},
     {"GBuffer.Normal", GL_RGBA16F, 1, "xyz: world-space unit normal, w: 0"},
     {"GBuffer.Specular", GL_RG8, 2, "r: specular intensity, g: shininess / 256"},
     {"GBuffer.Depth", GL_DEPTH_COMPONENT32F, -1, "window-space depth, 1 = nothing drawn"},

@@ -18,6 +18,7 @@ public:
   LightingPass();
   TexId add(RenderGraph& graph, const GBufferOut& gbuffer, TexId shadow, const FrameInputs& frame);
   LightingSettings settings;
+  GLuint shadowSampler() const { return shadowSampler_.id(); }  // for tests of the PCF lookup
 
 private:
   gl::Program program_;

@@ -6,25 +6,26 @@
 
 namespace ew {
 
-Image8 readbackLDR(const RenderGraph& graph, TexId ldr) {
-  Image8 img;
-  const glm::ivec2 s = graph.size(ldr);
-  img.width = s.x;
-  img.height = s.y;
-  std::vector<uint8_t> bottomUp(static_cast<size_t>(s.x) * s.y * 4);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glGetTextureImage(graph.glName(ldr), 0, GL_RGBA, GL_UNSIGNED_BYTE, static_cast<GLsizei>(bottomUp.size()),
-                    bottomUp.data());
-  img.rgba.resize(bottomUp.size());
-  const size_t row = static_cast<size_t>(s.x) * 4;
-  for (int y = 0; y < s.y; ++y)
-    std::copy_n(bottomUp.begin() + static_cast<std::ptrdiff_t>(row * (s.y - 1 - y)), row,
-                img.rgba.begin() + static_cast<std::ptrdiff_t>(row * y));
-  return img;
+namespace {
+// GL stores rows bottom-up; image files top-down.
+template <class T>
+std::vector<T> flipRows(const std::vector<T>& in, int width, int height) {
+  std::vector<T> out(in.size());
+  const size_t row = static_cast<size_t>(width) * 4;
+  for (int y = 0; y < height; ++y)
+    std::copy_n(in.begin() + static_cast<std::ptrdiff_t>(row * (height - 1 - y)), row,
+                out.begin() + static_cast<std::ptrdiff_t>(row * y));
+  return out;
 }
 
-bool writeImage(const std::filesystem::path& path, const Image8& image, std::string& error) {
+bool writePixels(const std::filesystem::path& path, int width, int height, OIIO::TypeDesc stored,
+                 OIIO::TypeDesc given, const void* pixels, std::string& error) {
   namespace fs = std::filesystem;
+  const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  if (!fs::is_directory(dir)) {
+    error = path.string() + ": the directory " + dir.string() + " does not exist";
+    return false;
+  }
   // Keep the extension on the temporary name: OpenImageIO picks the format from it.
   fs::path tmp = path;
   std::string name = path.stem().string();
@@ -35,23 +36,42 @@ bool writeImage(const std::filesystem::path& path, const Image8& image, std::str
     error = path.string() + ": no image writer for this file type (" + OIIO::geterror() + ")";
     return false;
   }
-  const OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::UINT8);
-  bool ok = out->open(tmp.string(), spec) && out->write_image(OIIO::TypeDesc::UINT8, image.rgba.data());
+  const OIIO::ImageSpec spec(width, height, 4, stored);
+  bool ok = out->open(tmp.string(), spec) && out->write_image(given, pixels);
   ok = out->close() && ok;
-  if (!ok) {
-    error = path.string() + ": " + out->geterror();
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    return false;
-  }
   std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    error = path.string() + ": " + ec.message();
+  if (ok) fs::rename(tmp, path, ec);
+  if (!ok || ec) {
+    error = path.string() + ": " + (ok ? ec.message() : out->geterror());
     fs::remove(tmp, ec);
     return false;
   }
   return true;
+}
+}  // namespace
+
+Image8 readbackLDR(const RenderGraph& graph, TexId ldr) {
+  const glm::ivec2 s = graph.size(ldr);
+  std::vector<uint8_t> bottomUp(static_cast<size_t>(s.x) * s.y * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glGetTextureImage(graph.glName(ldr), 0, GL_RGBA, GL_UNSIGNED_BYTE, static_cast<GLsizei>(bottomUp.size()),
+                    bottomUp.data());
+  return {s.x, s.y, flipRows(bottomUp, s.x, s.y)};
+}
+
+ImageF readbackHDR(const RenderGraph& graph, TexId hdr) {
+  const glm::ivec2 s = graph.size(hdr);
+  return {s.x, s.y, flipRows(graph.readRGBA(hdr), s.x, s.y)};
+}
+
+bool writeImage(const std::filesystem::path& path, const Image8& image, std::string& error) {
+  return writePixels(path, image.width, image.height, OIIO::TypeDesc::UINT8, OIIO::TypeDesc::UINT8,
+                     image.rgba.data(), error);
+}
+
+bool writeImage(const std::filesystem::path& path, const ImageF& image, std::string& error) {
+  return writePixels(path, image.width, image.height, OIIO::TypeDesc::HALF, OIIO::TypeDesc::FLOAT,
+                     image.rgba.data(), error);
 }
 
 }  // namespace ew

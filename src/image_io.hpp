@@ -15,9 +15,17 @@ struct Image8 {
   std::vector<uint8_t> rgba;  // rows top-down, as image files store them
 };
 
-Image8 readbackLDR(const RenderGraph& graph, TexId ldr);
+struct ImageF {
+  int width = 0, height = 0;
+  std::vector<float> rgba;  // rows top-down, linear
+};
 
-// Returns false and sets `error` (naming the file) when the image cannot be written.
+Image8 readbackLDR(const RenderGraph& graph, TexId ldr);
+ImageF readbackHDR(const RenderGraph& graph, TexId hdr);
+
+// Returns false and sets `error` (naming the file) when the image cannot be written. Float
+// images are stored as half floats (EXR and the like).
 bool writeImage(const std::filesystem::path& path, const Image8& image, std::string& error);
+bool writeImage(const std::filesystem::path& path, const ImageF& image, std::string& error);
 
 }  // namespace ew

@@ -63,9 +63,13 @@ int run(const std::string& command, const Options& o) {
   ew::Ui ui(context->window());
   ew::UiInfo info{scene.name, "", 1.0f, context->renderer(), context->platform(), &renderer.graph.profiler()};
 
+  // An EXR gets the linear HDR frame (Lighting.HDR); anything else the displayed sRGB image.
   const auto write = [&](ew::TexId ldr, const std::filesystem::path& path) {
     std::string error;
-    if (!ew::writeImage(path, ew::readbackLDR(renderer.graph, ldr), error)) throw std::runtime_error(error);
+    const bool ok = path.extension() == ".exr"
+                        ? ew::writeImage(path, ew::readbackHDR(renderer.graph, renderer.graph.find("Lighting.HDR")), error)
+                        : ew::writeImage(path, ew::readbackLDR(renderer.graph, ldr), error);
+    if (!ok) throw std::runtime_error(error);
     std::fprintf(stderr, "edelweiss: wrote %s\n", path.c_str());
   };
   const auto frame = [&](const ew::Camera& camera, int w, int h, float dt) {
@@ -145,7 +149,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-overlay", noOverlay, "Leave out the text overlay");
 
   auto* frame = app.add_subcommand("frame", "Render frames; write the last one");
-  frame->add_option("--out", o.out, "Image file to write (PNG, EXR, ... by extension)");
+  frame->add_option("--out", o.out, "Image to write: .exr gets the linear HDR frame, other types the sRGB one");
   frame->add_option("--frames", o.frames, "How many frames to render (default 1)")->check(CLI::Range(1, 100000));
   auto* tour = app.add_subcommand("tour", "Fly the tour (now: an orbit of the test room)");
   tour->add_option("--out", o.out, "Headless: directory for the PNGs (default ./tour)");

@@ -69,7 +69,8 @@ public:
 
   gl::Profiler& profiler() { return profiler_; }
 
-  // Reads a texture back as float RGBA (rows bottom-up, as GL stores them).
+  // Reads a texture back as float RGBA (rows bottom-up, as GL stores them), as stored: an sRGB
+  // format would come back encoded.
   std::vector<float> readRGBA(TexId id) const;
   // Uploads float RGBA (or depth, one float a texel) into a whole texture: for tests and tools.
   void upload(TexId id, const std::vector<float>& data) const;

@@ -3,6 +3,7 @@
 #include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -35,9 +36,9 @@ Ui::~Ui() {
 }
 
 const ImDrawData* Ui::build(const UiInfo& info, int width, int height, float dt) {
-  // ImGui sizes auto-resized windows on their first frame and shows them from the second; a
-  // headless run may have only one frame, so the very first one is built twice.
-  if (ImGui::GetFrameCount() == 0) {
+  // ImGui sizes new windows and tables in one frame and shows them from the next. A headless
+  // frame is a snapshot written to a file, so it is laid out twice; a window catches up by itself.
+  if (!window_ || ImGui::GetFrameCount() == 0) {
     layout(info, width, height, dt);
     ImGui::EndFrame();
   }
@@ -55,6 +56,8 @@ void Ui::layout(const UiInfo& info, int width, int height, float dt) {
     io.DisplayFramebufferScale = ImVec2(1, 1);
   }
   io.DeltaTime = dt > 0.0f ? dt : 1.0f / 60.0f;
+  // Text sized for the frame: readable at 720p, not covering a 320x180 test frame.
+  io.FontGlobalScale = std::clamp(io.DisplaySize.y / 720.0f, 0.6f, 2.0f);
   ImGui::NewFrame();
 
   const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
@@ -66,15 +69,23 @@ void Ui::layout(const UiInfo& info, int width, int height, float dt) {
     ImGui::Text("Edelweiss - %s", info.title.c_str());
     ImGui::TextDisabled("%s, %s", info.renderer.c_str(), info.platform.c_str());
     ImGui::TextDisabled("%d x %d", width, height);
-    if (info.profiler && !info.profiler->passes().empty()) {
-      ImGui::Separator();
+    if (info.profiler && !info.profiler->passes().empty() &&
+        ImGui::BeginTable("passes", 2, ImGuiTableFlags_SizingFixedFit)) {
       double total = 0;
+      const auto row = [](const char* name, double ms) {
+        ImGui::TableNextRow();
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(name);
+        ImGui::TableNextColumn();
+        ImGui::Text("%8.2f ms", ms);
+      };
       for (const auto& pass : info.profiler->passes()) {
         const double ms = info.profiler->figure(pass).meanMs;
         total += ms;
-        ImGui::Text("%-10s %7.2f ms", pass.c_str(), ms);
+        row(pass.c_str(), ms);
       }
-      ImGui::Text("%-10s %7.2f ms", "frame", total);
+      row("frame", total);
+      ImGui::EndTable();
       ImGui::TextDisabled("(%s)", info.profiler->modeName());
     }
   }

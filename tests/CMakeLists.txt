@@ -1,1 +1,50 @@
-# placeholder, replaced below
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(unit_tests
+  unit/test_shading.cpp
+  unit/test_mesh.cpp
+  unit/test_shader_preprocessor.cpp
+)
+target_link_libraries(unit_tests PRIVATE edelweiss_core GTest::gtest_main)
+gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
+
+# GL tests render headless through EGL (llvmpipe on the CI machines), small frames.
+add_executable(gl_tests
+  gl/test_lighting.cpp
+  gl/test_pcf.cpp
+  gl/test_bloom.cpp
+  gl/test_tonemap.cpp
+  gl/test_frame.cpp
+  gl/test_shader_errors.cpp
+)
+target_compile_definitions(gl_tests PRIVATE
+  EDELWEISS_TEST_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders"
+  EDELWEISS_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+target_include_directories(gl_tests PRIVATE gl)
+target_link_libraries(gl_tests PRIVATE edelweiss_core GTest::gtest_main)
+gtest_discover_tests(gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "EGL_PLATFORM=surfaceless")
+
+# The executable itself: a headless frame, bad options, and the window path under Xvfb.
+add_test(NAME cli.frame_writes_png
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:edelweiss> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_frame.png
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_frame.cmake)
+add_test(NAME cli.rejects_bad_tonemap COMMAND edelweiss --headless --tonemap nonsense frame)
+set_tests_properties(cli.rejects_bad_tonemap PROPERTIES WILL_FAIL TRUE)
+find_program(XVFB_RUN xvfb-run)
+if(XVFB_RUN)
+  add_test(NAME cli.window_matches_headless
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/window_matches_headless.sh $<TARGET_FILE:edelweiss> ${CMAKE_CURRENT_BINARY_DIR})
+  if(EDELWEISS_SANITIZE)
+    # glfwTerminate unloads Mesa's GLX driver, which leaks 112 bytes on the way out; with the
+    # library gone LeakSanitizer cannot name it, so no suppression can match. Memory errors and
+    # undefined behaviour are still checked.
+    set_tests_properties(cli.window_matches_headless PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  endif()
+endif()
+
+if(EDELWEISS_BENCH)
+  find_package(benchmark REQUIRED)
+  add_executable(edelweiss_bench bench/bench_frame.cpp)
+  target_link_libraries(edelweiss_bench PRIVATE edelweiss_core benchmark::benchmark)
+endif()

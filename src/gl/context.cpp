@@ -125,7 +125,10 @@ Context::~Context() {
   if (eglDisplay_) {
     eglMakeCurrent(eglDisplay_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (eglContext_) eglDestroyContext(eglDisplay_, eglContext_);
-    eglTerminate(eglDisplay_);
+    eglReleaseThread();
+    // No eglTerminate: the display is shared by the whole process and goes with it, and Mesa
+    // 22.3 leaks a little in eglTerminate and then unloads its driver, which leaves LeakSanitizer
+    // with a report it cannot attribute (so cannot suppress).
   }
 }
 

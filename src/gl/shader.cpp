@@ -95,8 +95,9 @@ std::filesystem::path shaderRoot() {
 }
 
 namespace {
-std::optional<std::string> readShaderFile(const std::string& relative) {
-  std::ifstream f(shaderRoot() / relative, std::ios::binary);
+// Relative paths are under the shader root; an absolute one (a test's own shader) is taken as is.
+std::optional<std::string> readShaderFile(const std::string& path) {
+  std::ifstream f(shaderRoot() / path, std::ios::binary);
   if (!f) return std::nullopt;
   std::ostringstream s;
   s << f.rdbuf();
@@ -120,7 +121,12 @@ gl::Program buildProgram(std::string_view label, const std::vector<ShaderStage>&
   std::vector<gl::Shader> shaders;
   std::vector<std::string> allFiles;
   for (const auto& stage : stages) {
-    const auto src = preprocessShader(stage.file, defines, readShaderFile);
+    PreprocessedShader src;
+    try {
+      src = preprocessShader(stage.file, defines, readShaderFile);
+    } catch (const ShaderError& e) {
+      throw ShaderError("program '" + std::string(label) + "': " + e.what() + " (shader root " + shaderRoot().string() + ")");
+    }
     gl::Shader shader(glCreateShader(stage.type));
     gl::label(GL_SHADER, shader.id(), stage.file);
     const char* text = src.text.c_str();
