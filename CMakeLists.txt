@@ -43,6 +43,9 @@ add_library(edelweiss_core STATIC
   src/shading.cpp
   src/renderer.cpp
   src/image_io.cpp
+  src/file_io.cpp
+  src/mesh_format.cpp
+  src/dds.cpp
   src/ui.cpp
   passes/shadow.cpp
   passes/gbuffer.cpp

@@ -4,6 +4,8 @@
 
 #include <system_error>
 
+#include "file_io.hpp"
+
 namespace ew {
 
 namespace {
@@ -26,11 +28,8 @@ bool writePixels(const std::filesystem::path& path, int width, int height, OIIO:
     error = path.string() + ": the directory " + dir.string() + " does not exist";
     return false;
   }
-  // Keep the extension on the temporary name: OpenImageIO picks the format from it.
-  fs::path tmp = path;
-  std::string name = path.stem().string();
-  name.insert(0, 1, '.');
-  tmp.replace_filename(name.append(".partial").append(path.extension().string()));
+  // partialPath keeps the extension: OpenImageIO picks the format from it.
+  const fs::path tmp = partialPath(path);
   auto out = OIIO::ImageOutput::create(path.string());
   if (!out) {
     error = path.string() + ": no image writer for this file type (" + OIIO::geterror() + ")";

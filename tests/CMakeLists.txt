@@ -5,6 +5,7 @@ add_executable(unit_tests
   unit/test_shading.cpp
   unit/test_mesh.cpp
   unit/test_shader_preprocessor.cpp
+  unit/test_formats.cpp
 )
 target_link_libraries(unit_tests PRIVATE edelweiss_core GTest::gtest_main)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)

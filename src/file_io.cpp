@@ -1,0 +1,89 @@
+#include "file_io.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+
+namespace ew {
+
+namespace {
+struct FileCloser {
+  void operator()(std::FILE* f) const { std::fclose(f); }
+};
+using File = std::unique_ptr<std::FILE, FileCloser>;
+}  // namespace
+
+bool readFile(const std::filesystem::path& path, std::vector<uint8_t>& bytes, std::string& error) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    error = path.string() + ": is a directory, not a file";
+    return false;
+  }
+  File f(std::fopen(path.c_str(), "rb"));
+  if (!f) {
+    error = path.string() + ": " + std::strerror(errno);
+    return false;
+  }
+  if (std::fseek(f.get(), 0, SEEK_END) != 0) {
+    error = path.string() + ": cannot seek (" + std::strerror(errno) + ")";
+    return false;
+  }
+  const long size = std::ftell(f.get());
+  if (size < 0) {
+    error = path.string() + ": cannot tell its size";
+    return false;
+  }
+  std::rewind(f.get());
+  bytes.resize(static_cast<size_t>(size));
+  if (size > 0 && std::fread(bytes.data(), 1, bytes.size(), f.get()) != bytes.size()) {
+    error = path.string() + ": read failed";
+    return false;
+  }
+  return true;
+}
+
+std::filesystem::path partialPath(const std::filesystem::path& path) {
+  std::string name = path.stem().string();
+  name.insert(0, 1, '.');
+  std::filesystem::path tmp = path;
+  tmp.replace_filename(name.append(".partial").append(path.extension().string()));
+  return tmp;
+}
+
+bool writeFileAtomic(const std::filesystem::path& path, std::span<const uint8_t> bytes, std::string& error) {
+  const std::filesystem::path tmp = partialPath(path);
+  {
+    File f(std::fopen(tmp.c_str(), "wb"));
+    if (!f) {
+      error = path.string() + ": cannot create (" + std::strerror(errno) + ")";
+      return false;
+    }
+    const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f.get()) == bytes.size() && std::fflush(f.get()) == 0;
+    if (!ok) {
+      error = path.string() + ": write failed (" + std::strerror(errno) + ")";
+      f.reset();
+      std::filesystem::remove(tmp);
+      return false;
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    error = path.string() + ": " + ec.message();
+    std::filesystem::remove(tmp, ec);
+    return false;
+  }
+  return true;
+}
+
+uint64_t fnv1a64(std::span<const uint8_t> bytes) {
+  uint64_t h = 0xcbf29ce484222325ull;
+  for (uint8_t b : bytes) {
+    h ^= b;
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+}  // namespace ew

@@ -1,0 +1,232 @@
+// The binary mesh and DDS loaders: round trips, every truncation, damaged and crafted files.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <limits>
+
+#include "dds.hpp"
+#include "file_io.hpp"
+#include "mesh_format.hpp"
+
+namespace ew {
+namespace {
+
+MeshFile sampleMesh(int keyframes) {
+  MeshFile f;
+  f.mesh = makeBox({1.0f, 0.5f, 2.0f});
+  f.bounds = computeBoundingSphere(f.mesh.vertices);
+  for (int k = 0; k < keyframes; ++k) {
+    Keyframe key{0.5f * k, {}};
+    for (const Vertex& v : f.mesh.vertices)
+      key.vertices.push_back({v.position * (1.0f + 0.1f * k), v.normal, glm::vec3(v.tangent)});
+    f.keyframes.push_back(key);
+  }
+  return f;
+}
+
+void expectSame(const MeshFile& a, const MeshFile& b) {
+  ASSERT_EQ(a.mesh.vertices.size(), b.mesh.vertices.size());
+  EXPECT_EQ(0, std::memcmp(a.mesh.vertices.data(), b.mesh.vertices.data(), a.mesh.vertices.size() * sizeof(Vertex)));
+  EXPECT_EQ(a.mesh.indices, b.mesh.indices);
+  EXPECT_EQ(a.bounds.center, b.bounds.center);
+  EXPECT_EQ(a.bounds.radius, b.bounds.radius);
+  ASSERT_EQ(a.keyframes.size(), b.keyframes.size());
+  for (size_t k = 0; k < a.keyframes.size(); ++k) {
+    EXPECT_EQ(a.keyframes[k].time, b.keyframes[k].time);
+    EXPECT_EQ(0, std::memcmp(a.keyframes[k].vertices.data(), b.keyframes[k].vertices.data(),
+                             a.keyframes[k].vertices.size() * sizeof(KeyVertex)));
+  }
+}
+
+std::string meshError(const std::vector<uint8_t>& bytes) {
+  MeshFile out;
+  std::string error;
+  EXPECT_FALSE(decodeMesh(bytes, "m.ewmesh", out, error));
+  return error;
+}
+
+// Rewrites the trailing checksum so a crafted change reaches the later checks.
+void reseal(std::vector<uint8_t>& b) {
+  const uint64_t h = fnv1a64(std::span(b).first(b.size() - 8));
+  std::memcpy(b.data() + b.size() - 8, &h, 8);
+}
+
+TEST(MeshFormat, RoundTripsExactly) {
+  for (int keys : {0, 3}) {
+    const MeshFile f = sampleMesh(keys);
+    const auto bytes = encodeMesh(f);
+    EXPECT_EQ(bytes.size(), 40 + 24 * 48 + 36 * 4 + keys * (4 + 24 * 36) + 8u);
+    MeshFile back;
+    std::string error;
+    ASSERT_TRUE(decodeMesh(bytes, "m.ewmesh", back, error)) << error;
+    expectSame(f, back);
+    EXPECT_EQ(encodeMesh(back), bytes) << "encoding is deterministic";
+  }
+}
+
+TEST(MeshFormat, RejectsEveryTruncation) {
+  const auto bytes = encodeMesh(sampleMesh(2));
+  for (size_t n = 0; n < bytes.size(); ++n) {
+    const std::string e = meshError(std::vector<uint8_t>(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(n)));
+    ASSERT_EQ(e.rfind("m.ewmesh: ", 0), 0u) << "at " << n << ": " << e;
+  }
+  EXPECT_NE(meshError({bytes.begin(), bytes.end() - 1}).find("truncated"), std::string::npos);
+  auto longer = bytes;
+  longer.push_back(0);
+  EXPECT_NE(meshError(longer).find("the file has"), std::string::npos);
+}
+
+TEST(MeshFormat, RejectsAnyFlippedByte) {
+  const auto bytes = encodeMesh(sampleMesh(1));
+  for (size_t n = 0; n < bytes.size(); n += 7) {
+    auto bad = bytes;
+    bad[n] ^= 0x10;
+    ASSERT_FALSE(meshError(bad).empty()) << "flipped byte " << n;
+  }
+  auto bad = bytes;
+  bad[bad.size() - 3] ^= 1;  // in the checksum itself
+  EXPECT_EQ(meshError(bad), "m.ewmesh: checksum mismatch: the file is damaged");
+  bad = bytes;
+  bad[100] ^= 1;  // in a vertex
+  EXPECT_EQ(meshError(bad), "m.ewmesh: checksum mismatch: the file is damaged");
+}
+
+TEST(MeshFormat, RejectsCraftedContent) {
+  const auto good = encodeMesh(sampleMesh(2));
+  const size_t indices = 40 + 24 * 48, keys = indices + 36 * 4;
+  auto b = good;
+  const uint32_t past = 24;
+  std::memcpy(b.data() + indices + 4 * 5, &past, 4);
+  reseal(b);
+  EXPECT_EQ(meshError(b), "m.ewmesh: index 5 is 24, past the 24 vertices");
+
+  b = good;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(b.data() + 40 + 48 * 3 + 12, &nan, 4);
+  reseal(b);
+  EXPECT_EQ(meshError(b), "m.ewmesh: a vertex holds a NaN or infinity");
+
+  b = good;
+  const float earlier = -1.0f;
+  std::memcpy(b.data() + keys + 4 + 24 * 36, &earlier, 4);  // second keyframe's time
+  reseal(b);
+  EXPECT_EQ(meshError(b), "m.ewmesh: keyframe 1 time is not after the one before");
+
+  b = good;
+  b[0] = 'X';
+  EXPECT_EQ(meshError(b), "m.ewmesh: not an Edelweiss mesh (bad magic)");
+  b = good;
+  b[8] = 2;
+  EXPECT_EQ(meshError(b), "m.ewmesh: mesh format version 2, this build reads 1");
+  b = good;
+  const uint32_t huge = 0xffffffffu;
+  std::memcpy(b.data() + 12, &huge, 4);
+  std::memcpy(b.data() + 20, &huge, 4);
+  EXPECT_NE(meshError(b).find("overflow"), std::string::npos) << meshError(b);
+  b = good;
+  const uint32_t four = 4;  // 4 indices: not triangles (sizes made to fit)
+  b.resize(40);
+  std::memcpy(b.data() + 16, &four, 4);
+  const uint32_t zero = 0;
+  std::memcpy(b.data() + 20, &zero, 4);
+  const std::vector<uint8_t> vertexData(good.begin() + 40, good.begin() + static_cast<std::ptrdiff_t>(indices + 16));
+  b.insert(b.end(), vertexData.begin(), vertexData.end());
+  b.resize(b.size() + 8);
+  reseal(b);
+  EXPECT_EQ(meshError(b), "m.ewmesh: 4 indices is not a whole number of triangles");
+}
+
+TEST(MeshFormat, FilesRoundTripAndMissingOnesAreNamed) {
+  const auto dir = std::filesystem::temp_directory_path() / ("ew-mesh-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const MeshFile f = sampleMesh(1);
+  std::string error;
+  ASSERT_TRUE(writeMeshFile(dir / "box.ewmesh", f, error)) << error;
+  EXPECT_FALSE(std::filesystem::exists(partialPath(dir / "box.ewmesh")));
+  MeshFile back;
+  ASSERT_TRUE(loadMeshFile(dir / "box.ewmesh", back, error)) << error;
+  expectSame(f, back);
+  EXPECT_FALSE(loadMeshFile(dir / "none.ewmesh", back, error));
+  EXPECT_EQ(error, (dir / "none.ewmesh").string() + ": No such file or directory");
+  EXPECT_FALSE(loadMeshFile(dir, back, error));
+  EXPECT_EQ(error, dir.string() + ": is a directory, not a file");
+  EXPECT_FALSE(writeMeshFile(dir / "no" / "such" / "dir.ewmesh", f, error));
+  EXPECT_NE(error.find("cannot create"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+DdsImage sampleDds(BlockFormat format, int w, int h) {
+  DdsImage img{format, format == BlockFormat::Dxt5, w, h, fullMipCount(w, h), {}};
+  img.data.resize(levelOffset(img, img.levels));
+  for (size_t i = 0; i < img.data.size(); ++i) img.data[i] = static_cast<uint8_t>(i * 131 + 7);
+  return img;
+}
+
+std::string ddsError(const std::vector<uint8_t>& bytes) {
+  DdsImage out;
+  std::string error;
+  EXPECT_FALSE(decodeDds(bytes, "t.dds", out, error));
+  return error;
+}
+
+TEST(Dds, MipChainSizes) {
+  EXPECT_EQ(fullMipCount(1, 1), 1);
+  EXPECT_EQ(fullMipCount(1024, 1024), 11);
+  EXPECT_EQ(fullMipCount(1024, 256), 11);
+  EXPECT_EQ(levelBytes(BlockFormat::Dxt1, 1024, 1024), 512u * 1024u);
+  EXPECT_EQ(levelBytes(BlockFormat::Dxt5, 1024, 1024), 1024u * 1024u);
+  EXPECT_EQ(levelBytes(BlockFormat::Dxt1, 2, 1), 8u);  // a partial block is a whole block
+  EXPECT_EQ(levelBytes(BlockFormat::Dxt5, 5, 9), 2u * 3u * 16u);
+  const DdsImage img = sampleDds(BlockFormat::Dxt1, 16, 4);
+  EXPECT_EQ(img.levels, 5);  // 16x4, 8x2, 4x1, 2x1, 1x1
+  EXPECT_EQ(levelOffset(img, 5), 32u + 16u + 8u + 8u + 8u);
+}
+
+TEST(Dds, RoundTripsBothFormats) {
+  for (auto [format, w, h] : {std::tuple{BlockFormat::Dxt1, 64, 32}, std::tuple{BlockFormat::Dxt5, 20, 12}}) {
+    const DdsImage img = sampleDds(format, w, h);
+    const auto bytes = encodeDds(img);
+    EXPECT_EQ(bytes.size(), 128 + img.data.size());
+    DdsImage back;
+    std::string error;
+    ASSERT_TRUE(decodeDds(bytes, "t.dds", back, error)) << error;
+    EXPECT_EQ(back.format, format);
+    EXPECT_EQ(back.normalMap, img.normalMap);
+    EXPECT_EQ(back.width, w);
+    EXPECT_EQ(back.height, h);
+    EXPECT_EQ(back.levels, img.levels);
+    EXPECT_EQ(back.data, img.data);
+  }
+}
+
+TEST(Dds, RejectsEveryTruncationAndBadHeaders) {
+  const auto good = encodeDds(sampleDds(BlockFormat::Dxt5, 16, 16));
+  for (size_t n = 0; n < good.size(); ++n) {
+    const std::string e = ddsError({good.begin(), good.begin() + static_cast<std::ptrdiff_t>(n)});
+    ASSERT_EQ(e.rfind("t.dds: ", 0), 0u) << "at " << n << ": " << e;
+  }
+  EXPECT_NE(ddsError({good.begin(), good.end() - 1}).find("(truncated)"), std::string::npos);
+  auto b = good;
+  std::memcpy(b.data() + 84, "BC7 ", 4);
+  EXPECT_EQ(ddsError(b), "t.dds: format 'BC7 ' is not supported (this loader reads DXT1 and DXT5)");
+  b = good;
+  const uint32_t tooMany = 6, zero = 0, huge = 20000;
+  std::memcpy(b.data() + 28, &tooMany, 4);
+  EXPECT_EQ(ddsError(b), "t.dds: 6 mip levels, a 16x16 image has at most 5");
+  b = good;
+  std::memcpy(b.data() + 16, &zero, 4);
+  EXPECT_EQ(ddsError(b), "t.dds: size 0x16 is outside 1..16384");
+  b = good;
+  std::memcpy(b.data() + 12, &huge, 4);
+  EXPECT_EQ(ddsError(b), "t.dds: size 16x20000 is outside 1..16384");
+  b = good;
+  b[0] = 'X';
+  EXPECT_EQ(ddsError(b), "t.dds: not a DDS file (bad magic)");
+  b = good;
+  std::memcpy(b.data() + 80, &zero, 4);
+  EXPECT_EQ(ddsError(b), "t.dds: uncompressed DDS; this loader reads DXT1 and DXT5");
+}
+
+}  // namespace
+}  // namespace ew
