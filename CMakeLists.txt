@@ -69,6 +69,19 @@ add_executable(edelweiss src/main.cpp)
 target_compile_options(edelweiss PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(edelweiss PRIVATE edelweiss_core CLI11::CLI11)
 
+# The asset baker: sculpts, reduction, atlas, baking, compression, the scene.
+add_library(edelweiss_bake_lib STATIC
+  src/bake/sculpt.cpp
+  src/bake/surface_nets.cpp
+)
+target_include_directories(edelweiss_bake_lib PUBLIC src/bake)
+target_compile_options(edelweiss_bake_lib PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(edelweiss_bake_lib PUBLIC edelweiss_core)
+find_package(Threads REQUIRED)
+add_executable(edelweiss-bake src/bake/main.cpp)
+target_compile_options(edelweiss-bake PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(edelweiss-bake PRIVATE edelweiss_bake_lib CLI11::CLI11 Threads::Threads)
+
 if(EDELWEISS_TESTS)
   enable_testing()
   add_subdirectory(tests)

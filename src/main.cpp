@@ -13,6 +13,7 @@
 #include "gl/context.hpp"
 #include "gl/shader.hpp"
 #include "image_io.hpp"
+#include "mesh_format.hpp"
 #include "renderer.hpp"
 #include "ui.hpp"
 
@@ -23,7 +24,8 @@ struct Options {
   int width = 1280, height = 720;
   float exposure = 1.0f;
   std::string tonemap = "aces";
-  std::string out;
+  std::string out, model;
+  std::vector<float> eye, look;
   int frames = 0;
   double seconds = 0;
 };
@@ -46,6 +48,20 @@ ew::Camera orbitCamera(const ew::Scene& scene, float angle) {
   return c;
 }
 
+// Stands a mesh in the middle of the test room in place of the plinth and sphere, and frames it.
+void placeModel(ew::Scene& scene, const std::string& path) {
+  ew::MeshFile file;
+  std::string error;
+  if (!ew::loadMeshFile(path, file, error)) throw std::runtime_error(error);
+  scene.meshes.push_back(std::make_unique<ew::GpuMesh>(file.mesh, "Mesh.Model"));
+  scene.items.erase(scene.items.begin() + 1, scene.items.begin() + 3);
+  const ew::Material stone{{0.55f, 0.52f, 0.48f}, 0.35f, 48.0f, 0.0f};
+  scene.items.push_back({scene.meshes.back().get(), glm::mat4(1.0f), stone});
+  const ew::BoundingSphere& b = file.bounds;
+  scene.camera.target = b.center;
+  scene.camera.position = b.center + glm::normalize(glm::vec3(0.9f, 0.35f, 1.0f)) * (b.radius * 2.1f);
+}
+
 int run(const std::string& command, const Options& o) {
   ew::gl::ContextOptions co;
   co.headless = o.headless;
@@ -59,7 +75,10 @@ int run(const std::string& command, const Options& o) {
   renderer.tonemap.settings.exposure = o.exposure;
   if (!ew::parseTonemap(o.tonemap, renderer.tonemap.settings.op))
     throw std::runtime_error("unknown tonemap operator '" + o.tonemap + "' (linear, reinhard, aces)");
-  const ew::Scene scene = ew::makeTestScene();
+  ew::Scene scene = ew::makeTestScene();
+  if (!o.model.empty()) placeModel(scene, o.model);
+  if (o.eye.size() == 3) scene.camera.position = {o.eye[0], o.eye[1], o.eye[2]};
+  if (o.look.size() == 3) scene.camera.target = {o.look[0], o.look[1], o.look[2]};
   ew::Ui ui(context->window());
   ew::UiInfo info{scene.name, "", 1.0f, context->renderer(), context->platform(), &renderer.graph.profiler()};
 
@@ -145,6 +164,9 @@ int main(int argc, char** argv) {
   app.add_flag("--stats", o.stats, "Print per-pass times at the end");
   app.add_option("--exposure", o.exposure, "Exposure multiplier before tonemapping")->check(CLI::PositiveNumber);
   app.add_option("--tonemap", o.tonemap, "Tonemap operator: linear, reinhard or aces");
+  app.add_option("--model", o.model, "Show this .ewmesh in the middle of the test room");
+  app.add_option("--eye", o.eye, "Camera position x y z (metres)")->expected(3);
+  app.add_option("--look", o.look, "Camera target x y z (metres)")->expected(3);
   bool noOverlay = false;
   app.add_flag("--no-overlay", noOverlay, "Leave out the text overlay");
 
