@@ -73,10 +73,14 @@ target_link_libraries(edelweiss PRIVATE edelweiss_core CLI11::CLI11)
 add_library(edelweiss_bake_lib STATIC
   src/bake/sculpt.cpp
   src/bake/surface_nets.cpp
+  src/bake/ply.cpp
+  src/bake/reduce.cpp
+  src/bake/atlas.cpp
 )
 target_include_directories(edelweiss_bake_lib PUBLIC src/bake)
 target_compile_options(edelweiss_bake_lib PRIVATE -Wall -Wextra -Wpedantic)
-target_link_libraries(edelweiss_bake_lib PUBLIC edelweiss_core)
+find_package(ZLIB REQUIRED)
+target_link_libraries(edelweiss_bake_lib PUBLIC edelweiss_core ZLIB::ZLIB)
 find_package(Threads REQUIRED)
 add_executable(edelweiss-bake src/bake/main.cpp)
 target_compile_options(edelweiss-bake PRIVATE -Wall -Wextra -Wpedantic)
