@@ -76,11 +76,19 @@ add_library(edelweiss_bake_lib STATIC
   src/bake/ply.cpp
   src/bake/reduce.cpp
   src/bake/atlas.cpp
+  src/bake/bake_maps.cpp
+  src/bake/textures.cpp
+  src/bake/fidelity.cpp
 )
 target_include_directories(edelweiss_bake_lib PUBLIC src/bake)
 target_compile_options(edelweiss_bake_lib PRIVATE -Wall -Wextra -Wpedantic)
 find_package(ZLIB REQUIRED)
-target_link_libraries(edelweiss_bake_lib PUBLIC edelweiss_core ZLIB::ZLIB)
+find_package(embree 3 REQUIRED)
+# libsquish by hand: Debian 12's libsquish.pc says includedir=/include.
+find_path(SQUISH_INCLUDE_DIR squish.h REQUIRED)
+find_library(SQUISH_LIBRARY squish REQUIRED)
+target_include_directories(edelweiss_bake_lib PRIVATE ${SQUISH_INCLUDE_DIR})
+target_link_libraries(edelweiss_bake_lib PUBLIC edelweiss_core ZLIB::ZLIB embree ${SQUISH_LIBRARY})
 find_package(Threads REQUIRED)
 add_executable(edelweiss-bake src/bake/main.cpp)
 target_compile_options(edelweiss-bake PRIVATE -Wall -Wextra -Wpedantic)

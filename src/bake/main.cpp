@@ -1,73 +1,187 @@
-// edelweiss-bake: makes the museum's assets. Now: `sculpt` meshes a recipe into a detailed mesh.
+// edelweiss-bake: makes the museum's assets from what assets/ describes.
+//   edelweiss-bake model assets/models/raptor.json --out DIR [--cache DIR]
+// sculpts (or reads the PLY of) the detailed mesh, reduces it, lays out its atlas, bakes the
+// normal, albedo and specular maps from the detailed surface, and writes NAME.ewmesh,
+// NAME_normal.dds, NAME_albedo.dds, NAME_specular.dds and NAME.bake.json (the figures).
 #include <CLI/CLI.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <thread>
 
-#include "mesh_format.hpp"
 #include "atlas.hpp"
+#include "bake_maps.hpp"
+#include "fidelity.hpp"
+#include "file_io.hpp"
+#include "image_io.hpp"
+#include "mesh_format.hpp"
 #include "ply.hpp"
 #include "reduce.hpp"
 #include "surface_nets.hpp"
+#include "textures.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct Detailed {
+  ew::MeshData mesh;
+  std::vector<int> materials;
+  std::vector<ew::bake::Material> table;
+};
+
+// A PLY scan, scaled to `length` metres along its longest horizontal extent, turned about y,
+// centred over the origin with its lowest point on y = 0.
+Detailed loadScan(const std::filesystem::path& path, const nlohmann::json& m) {
+  const ew::bake::PlyMesh ply = ew::bake::loadPly(path);
+  Detailed d;
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (const glm::vec3& p : ply.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  const float length = m.value("length", 1.0f);
+  const float scale = length / std::max(hi.x - lo.x, hi.z - lo.z);
+  const glm::mat4 turn = glm::rotate(glm::mat4(1.0f), glm::radians(m.value("rotateY", 0.0f)), glm::vec3(0, 1, 0));
+  const glm::vec3 centre((lo.x + hi.x) * 0.5f, lo.y, (lo.z + hi.z) * 0.5f);
+  for (const glm::vec3& p : ply.positions)
+    d.mesh.vertices.push_back({glm::vec3(turn * glm::vec4((p - centre) * scale, 1.0f)), glm::vec3(0), glm::vec4(0), glm::vec2(0)});
+  d.mesh.indices = ply.indices;
+  ew::bake::computeSmoothNormals(d.mesh);
+  const auto& mat = m.value("material", nlohmann::json::object());
+  const auto albedo = mat.value("albedo", std::vector<float>{0.5f, 0.5f, 0.5f});
+  if (albedo.size() != 3) throw std::runtime_error("material.albedo: expected [r, g, b]");
+  d.table.push_back({"scan", {albedo[0], albedo[1], albedo[2]}, mat.value("specular", 0.5f), mat.value("shininess", 32.0f)});
+  return d;
+}
+
+int bakeModel(const std::filesystem::path& manifest, const std::filesystem::path& outDir, const std::filesystem::path& cache,
+              int threads) {
+  const auto t0 = Clock::now();
+  std::ifstream in(manifest);
+  if (!in) throw std::runtime_error(manifest.string() + ": cannot open");
+  nlohmann::json m;
+  try {
+    m = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(manifest.string() + ": not valid JSON (" + e.what() + ")");
+  }
+  const std::string name = m.value("name", manifest.stem().string());
+  const size_t triangles = m.value("triangles", 50000u);
+  const int texture = m.value("texture", 2048);
+  if (texture < 64 || texture > 8192 || (texture & (texture - 1)))
+    throw std::runtime_error(manifest.string() + ": texture must be a power of two from 64 to 8192");
+
+  Detailed d;
+  float reach = 0.0f;  // how far around the reduced surface the bake looks for the detailed one
+  if (m.contains("sculpt")) {
+    const ew::bake::Sculpt s = ew::bake::loadSculpt(manifest.parent_path() / m["sculpt"].get<std::string>());
+    ew::bake::DetailedMesh dm = ew::bake::meshSculpt(s, threads);
+    d.mesh = std::move(dm.mesh);
+    d.materials = std::move(dm.materials);
+    d.table = s.materials;
+  } else if (m.contains("ply")) {
+    const std::filesystem::path ply = cache / m["ply"].get<std::string>();
+    if (!std::filesystem::exists(ply))
+      throw std::runtime_error(ply.string() + " is missing: the build fetches it with `npm pack`; without network, "
+                               "configure with -DEDELWEISS_DRAGON_PLY=/path/to/dragon_vrip.ply(.gz)");
+    d = loadScan(ply, m);
+  } else {
+    throw std::runtime_error(manifest.string() + ": names neither a sculpt nor a ply");
+  }
+  const double detailSeconds = since(t0);
+
+  auto t = Clock::now();
+  ew::bake::Reduction r = ew::bake::reduceMesh(d.mesh, triangles);
+  const double reduceSeconds = since(t);
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (const ew::Vertex& v : d.mesh.vertices) lo = glm::min(lo, v.position), hi = glm::max(hi, v.position);
+  const float extent = glm::length(hi - lo);
+  reach = std::max(4.0f * r.relativeError * extent, 0.01f * extent);
+
+  t = Clock::now();
+  ew::bake::Atlas atlas = ew::bake::buildAtlas(r.mesh, texture, 4);
+  const ew::bake::AtlasCheck check = ew::bake::checkAtlas(atlas, texture, 4);
+  const double atlasSeconds = since(t);
+
+  t = Clock::now();
+  const ew::bake::DetailSource src{&d.mesh, d.materials.empty() ? nullptr : &d.materials, &d.table};
+  const ew::bake::BakedMaps maps = ew::bake::bakeMaps(atlas.mesh, src, texture, reach, threads);
+  const double bakeSeconds = since(t);
+
+  t = Clock::now();
+  std::filesystem::create_directories(outDir);
+  std::string error;
+  const auto write = [&](const std::string& file, const std::vector<uint8_t>& bytes) {
+    if (!ew::writeFileAtomic(outDir / file, bytes, error)) throw std::runtime_error(error);
+  };
+  const ew::DdsImage normalMap = ew::bake::compressNormalMap(maps.normal, texture, threads);
+  write(name + "_normal.dds", ew::encodeDds(normalMap));
+  write(name + "_albedo.dds", ew::encodeDds(ew::bake::compressColour(maps.albedo, texture, true, threads)));
+  write(name + "_specular.dds", ew::encodeDds(ew::bake::compressGrey(maps.specular, texture, threads)));
+  const double compressSeconds = since(t);
+
+  t = Clock::now();
+  const ew::bake::Fidelity fid = ew::bake::measureFidelity(d.mesh, atlas.mesh, normalMap, 384);
+  const double fidelitySeconds = since(t);
+  {
+    ew::Image8 img{fid.width, fid.height, fid.rgba};
+    if (!ew::writeImage(outDir / (name + "_fidelity.png"), img, error)) throw std::runtime_error(error);
+  }
+
+  ew::MeshFile low;
+  low.mesh = std::move(atlas.mesh);
+  low.bounds = ew::computeBoundingSphere(low.mesh.vertices);
+  write(name + ".ewmesh", ew::encodeMesh(low));
+
+  const nlohmann::json figures = {
+      {"name", name},
+      {"detailedTriangles", d.mesh.indices.size() / 3},
+      {"reducedTriangles", low.mesh.indices.size() / 3},
+      {"reductionError", r.relativeError},
+      {"charts", atlas.charts},
+      {"atlasUtilisation", check.utilisation},
+      {"atlasOverlappingTexels", check.overlappingTexels},
+      {"atlasGutterViolations", check.gutterViolations},
+      {"texture", texture},
+      {"rays", maps.rays},
+      {"missedRays", maps.missed},
+      {"searchDistance", reach},
+      {"largestDistance", maps.largestDistance},
+      {"meanNormalAngleWithMap", fid.meanAngleWithMap},
+      {"meanNormalAngleWithoutMap", fid.meanAngleWithoutMap},
+      {"seconds", {{"detailed", detailSeconds}, {"reduce", reduceSeconds}, {"atlas", atlasSeconds}, {"bake", bakeSeconds},
+                   {"compress", compressSeconds}, {"fidelity", fidelitySeconds}, {"total", since(t0)}}}};
+  const std::string text = figures.dump(2) + "\n";
+  write(name + ".bake.json", std::vector<uint8_t>(text.begin(), text.end()));
+  std::printf("%s: normals %.1f degrees off the detailed mesh with the map, %.1f without\n", name.c_str(),
+              fid.meanAngleWithMap, fid.meanAngleWithoutMap);
+  std::printf("%s: %zu -> %zu triangles, %d charts (%.0f%% used, %zu overlapping), %zu rays, %zu missed, largest distance %.1f mm, "
+              "%.1f s (detail %.1f, reduce %.1f, atlas %.1f, bake %.1f, compress %.1f)\n",
+              name.c_str(), d.mesh.indices.size() / 3, low.mesh.indices.size() / 3, atlas.charts, 100.0 * check.utilisation,
+              check.overlappingTexels, maps.rays, maps.missed, maps.largestDistance * 1000.0, since(t0), detailSeconds,
+              reduceSeconds, atlasSeconds, bakeSeconds, compressSeconds);
+  return 0;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Edelweiss asset baker"};
   app.require_subcommand(1);
-  std::string recipe, out;
+  std::string manifest, out, cache = ".";
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::string ply, lowOut;
-  size_t target = 50000;
-  auto* sculpt = app.add_subcommand("sculpt", "Mesh a sculpt recipe (or read a PLY) at full detail");
-  sculpt->add_option("recipe", recipe, "assets/sculpts/NAME.json");
-  sculpt->add_option("--ply", ply, "Read this PLY instead of sculpting");
-  sculpt->add_option("--out", out, "Detailed mesh to write (.ewmesh)")->required();
-  sculpt->add_option("--low", lowOut, "Also write the reduced mesh here");
-  sculpt->add_option("--triangles", target, "Triangles in the reduced mesh");
   app.add_option("--threads", threads, "Worker threads")->check(CLI::Range(1, 256));
+  auto* model = app.add_subcommand("model", "Bake one model from its manifest (assets/models/NAME.json)");
+  model->add_option("manifest", manifest, "assets/models/NAME.json")->required();
+  model->add_option("--out", out, "Directory for the baked files")->required();
+  model->add_option("--cache", cache, "Directory holding fetched sources (the dragon's PLY)");
   CLI11_PARSE(app, argc, argv);
   try {
-    const auto t0 = std::chrono::steady_clock::now();
-    ew::MeshFile f;
-    std::string name = ply;
-    ew::bake::DetailedMesh d;
-    if (!ply.empty()) {
-      const ew::bake::PlyMesh p = ew::bake::loadPly(ply);
-      for (const glm::vec3& v : p.positions) f.mesh.vertices.push_back({v, glm::vec3(0), glm::vec4(0), glm::vec2(0)});
-      f.mesh.indices = p.indices;
-      ew::bake::computeSmoothNormals(f.mesh);
-    } else {
-      const ew::bake::Sculpt s = ew::bake::loadSculpt(recipe);
-      name = s.name;
-      d = ew::bake::meshSculpt(s, threads);
-      f.mesh = std::move(d.mesh);
-    }
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ew::computeTangents(f.mesh);
-    f.bounds = ew::computeBoundingSphere(f.mesh.vertices);
-    std::string error;
-    if (!ew::writeMeshFile(out, f, error)) throw std::runtime_error(error);
-    std::printf("%s: %zu triangles, %zu vertices, %zu blocks meshed, %.2f s\n", name.c_str(), f.mesh.indices.size() / 3,
-                f.mesh.vertices.size(), d.blocksMeshed, seconds);
-    if (!lowOut.empty()) {
-      const auto t1 = std::chrono::steady_clock::now();
-      ew::bake::Reduction r = ew::bake::reduceMesh(f.mesh, target);
-      const auto t2 = std::chrono::steady_clock::now();
-      ew::bake::Atlas atlas = ew::bake::buildAtlas(r.mesh, 2048, 4);
-      const ew::bake::AtlasCheck check = ew::bake::checkAtlas(atlas, 2048, 4);
-      std::printf("  atlas: %d charts (%d grown), %.1f texels/m, %.1f%% of texels used, %zu overlapping, %zu gutter violations, %.2f s\n",
-                  atlas.charts, atlas.grownCharts, atlas.texelsPerMetre, 100.0 * check.utilisation, check.overlappingTexels,
-                  check.gutterViolations, std::chrono::duration<double>(std::chrono::steady_clock::now() - t2).count());
-      ew::MeshFile low;
-      low.mesh = std::move(atlas.mesh);
-      low.bounds = ew::computeBoundingSphere(low.mesh.vertices);
-      if (!ew::writeMeshFile(lowOut, low, error)) throw std::runtime_error(error);
-      std::printf("  reduced to %zu triangles (error %.4f of the extent) in %.2f s\n", low.mesh.indices.size() / 3,
-                  r.relativeError, std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count());
-    }
+    return bakeModel(manifest, out, cache, threads);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "edelweiss-bake: %s\n", e.what());
     return 1;
   }
-  return 0;
 }

@@ -1,0 +1,171 @@
+#include "bake_maps.hpp"
+
+#include <embree3/rtcore.h>
+
+#include <atomic>
+#include <stdexcept>
+#include <thread>
+
+#include "atlas.hpp"
+
+namespace ew::bake {
+
+glm::vec3 toTangentSpace(glm::vec3 n, glm::vec3 normal, glm::vec4 tangent) {
+  const glm::vec3 N = glm::normalize(normal);
+  const glm::vec3 T = glm::normalize(glm::vec3(tangent) - N * glm::dot(N, glm::vec3(tangent)));
+  const glm::vec3 B = tangent.w * glm::cross(N, T);
+  return glm::normalize(glm::vec3(glm::dot(n, T), glm::dot(n, B), glm::dot(n, N)));
+}
+
+namespace {
+struct Embree {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  explicit Embree(const MeshData& m) {
+    device = rtcNewDevice("threads=1");
+    if (!device) throw std::runtime_error("Embree: no device");
+    scene = rtcNewScene(device);
+    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m.vertices.size()));
+    for (size_t i = 0; i < m.vertices.size(); ++i)
+      for (int k = 0; k < 3; ++k) v[i * 3 + static_cast<size_t>(k)] = m.vertices[i].position[k];
+    auto* idx = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), m.indices.size() / 3));
+    std::copy(m.indices.begin(), m.indices.end(), idx);
+    rtcCommitGeometry(g);
+    rtcAttachGeometry(scene, g);
+    rtcReleaseGeometry(g);
+    rtcCommitScene(scene);
+  }
+  ~Embree() {
+    rtcReleaseScene(scene);
+    rtcReleaseDevice(device);
+  }
+  Embree(const Embree&) = delete;
+  Embree& operator=(const Embree&) = delete;
+};
+
+struct Texel {
+  uint32_t index;     // y * size + x
+  uint32_t triangle;  // of the reduced mesh
+  glm::vec3 bary;
+};
+}  // namespace
+
+BakedMaps bakeMaps(const MeshData& low, const DetailSource& detail, int size, float reach, int threads) {
+  BakedMaps out;
+  out.size = size;
+  const size_t n = static_cast<size_t>(size) * static_cast<size_t>(size);
+  out.normal.assign(n, glm::vec3(0, 0, 1));
+  out.albedo.assign(n, glm::vec3(0));
+  out.specular.assign(n, 0.0f);
+  out.covered.assign(n, 0);
+
+  // Which triangle covers each texel centre (edges inclusive, so seams have no holes).
+  std::vector<int64_t> owner(n, -1);
+  std::vector<glm::vec3> bary(n);
+  const float s = static_cast<float>(size);
+  for (uint32_t t = 0; t < low.indices.size() / 3; ++t) {
+    const glm::vec2 a = low.vertices[low.indices[t * 3]].uv * s, b = low.vertices[low.indices[t * 3 + 1]].uv * s,
+                    c = low.vertices[low.indices[t * 3 + 2]].uv * s;
+    rasterise(a, b, c, size, -1e-3f, [&](int x, int y, glm::vec3 w) {
+      const size_t i = static_cast<size_t>(y) * static_cast<size_t>(size) + static_cast<size_t>(x);
+      owner[i] = t;
+      bary[i] = w;
+    });
+  }
+  std::vector<Texel> texels;
+  for (size_t i = 0; i < n; ++i)
+    if (owner[i] >= 0) texels.push_back({static_cast<uint32_t>(i), static_cast<uint32_t>(owner[i]), bary[i]});
+
+  const Embree embree(*detail.mesh);
+  const MeshData& hi = *detail.mesh;
+  std::atomic<size_t> next{0}, missed{0};
+  std::vector<float> distance(texels.size(), 0.0f);
+  const auto work = [&] {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    constexpr size_t kChunk = 4096;
+    for (size_t begin; (begin = next.fetch_add(kChunk)) < texels.size();)
+      for (size_t k = begin; k < std::min(begin + kChunk, texels.size()); ++k) {
+        const Texel& tx = texels[k];
+        const Vertex &a = low.vertices[low.indices[tx.triangle * 3]], &b = low.vertices[low.indices[tx.triangle * 3 + 1]],
+                     &c = low.vertices[low.indices[tx.triangle * 3 + 2]];
+        const glm::vec3 w = tx.bary;
+        const glm::vec3 P = a.position * w.x + b.position * w.y + c.position * w.z;
+        const glm::vec3 N = glm::normalize(a.normal * w.x + b.normal * w.y + c.normal * w.z);
+        const glm::vec4 T = a.tangent * w.x + b.tangent * w.y + c.tangent * w.z;
+        RTCRayHit rh{};
+        const glm::vec3 origin = P + N * reach;
+        rh.ray.org_x = origin.x, rh.ray.org_y = origin.y, rh.ray.org_z = origin.z;
+        rh.ray.dir_x = -N.x, rh.ray.dir_y = -N.y, rh.ray.dir_z = -N.z;
+        rh.ray.tnear = 0.0f;
+        rh.ray.tfar = 2.0f * reach;
+        rh.ray.mask = 0xffffffffu;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(embree.scene, &context, &rh);
+        int material = 0;
+        glm::vec3 detailNormal = N;
+        float offset = 0.0f;  // hit height above the reduced surface
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+          ++missed;
+        } else {
+          const uint32_t p = rh.hit.primID;
+          const float u = rh.hit.u, v = rh.hit.v;
+          const Vertex &h0 = hi.vertices[hi.indices[p * 3]], &h1 = hi.vertices[hi.indices[p * 3 + 1]],
+                       &h2 = hi.vertices[hi.indices[p * 3 + 2]];
+          detailNormal = glm::normalize(h0.normal * (1 - u - v) + h1.normal * u + h2.normal * v);
+          if (detail.materials) {  // the material of the hit's nearest corner
+            const int corner = (1 - u - v) >= u && (1 - u - v) >= v ? 0 : (u >= v ? 1 : 2);
+            material = (*detail.materials)[hi.indices[p * 3 + static_cast<uint32_t>(corner)]];
+          }
+          offset = reach - rh.ray.tfar;
+          distance[k] = std::abs(offset);
+        }
+        const Material& mat = (*detail.table)[static_cast<size_t>(material)];
+        // Crevices (hits below the reduced surface) are darker and duller.
+        const float cavity = glm::smoothstep(-0.25f * reach, 0.25f * reach, offset);
+        out.normal[tx.index] = toTangentSpace(detailNormal, N, T);
+        out.albedo[tx.index] = mat.albedo * (0.7f + 0.3f * cavity);
+        out.specular[tx.index] = mat.specular * (0.3f + 0.7f * cavity);
+        out.covered[tx.index] = 1;
+      }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::max(threads, 1); ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  out.rays = texels.size();
+  out.missed = missed;
+  for (float d : distance) out.largestDistance = std::max(out.largestDistance, d);
+
+  // Fill the gutters outwards from the charts, a ring a pass.
+  std::vector<uint8_t> filled = out.covered;
+  for (int pass = 0; pass < 16; ++pass) {
+    std::vector<uint8_t> now = filled;
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x) {
+        const size_t i = static_cast<size_t>(y) * static_cast<size_t>(size) + static_cast<size_t>(x);
+        if (filled[i]) continue;
+        glm::vec3 nrm(0), alb(0);
+        float spec = 0;
+        int count = 0;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int xx = x + dx, yy = y + dy;
+            if (xx < 0 || yy < 0 || xx >= size || yy >= size) continue;
+            const size_t j = static_cast<size_t>(yy) * static_cast<size_t>(size) + static_cast<size_t>(xx);
+            if (!filled[j]) continue;
+            nrm += out.normal[j], alb += out.albedo[j], spec += out.specular[j], ++count;
+          }
+        if (!count) continue;
+        out.normal[i] = glm::normalize(nrm);
+        out.albedo[i] = alb / static_cast<float>(count);
+        out.specular[i] = spec / static_cast<float>(count);
+        now[i] = 1;
+      }
+    filled = std::move(now);
+  }
+  return out;
+}
+
+}  // namespace ew::bake

@@ -1,0 +1,23 @@
+// Baked maps to block-compressed DDS with full mip chains (libsquish): DXT5_NM for normal maps
+// (x in alpha, y in green, red 1 and blue 0 so the colour block spends its precision on y),
+// DXT1 for albedo (sRGB-encoded) and specular (linear grey). Mips are 2x2 means; normals are
+// renormalised at each level.
+#pragma once
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "dds.hpp"
+
+namespace ew::bake {
+
+DdsImage compressNormalMap(const std::vector<glm::vec3>& normals, int size, int threads);
+DdsImage compressColour(const std::vector<glm::vec3>& linear, int size, bool srgb, int threads);
+DdsImage compressGrey(const std::vector<float>& values, int size, int threads);
+
+// Decodes one mip level back to RGBA8 (for tests and the fidelity figures).
+std::vector<uint8_t> decompressLevel(const DdsImage& image, int level);
+// The tangent-space normal a DXT5_NM texel holds, as the shader rebuilds it.
+glm::vec3 decodeNormal(const uint8_t* rgba);
+
+}  // namespace ew::bake
