@@ -79,6 +79,7 @@ add_library(edelweiss_bake_lib STATIC
   src/bake/bake_maps.cpp
   src/bake/textures.cpp
   src/bake/fidelity.cpp
+  src/bake/scene_gltf.cpp
 )
 target_include_directories(edelweiss_bake_lib PUBLIC src/bake)
 target_compile_options(edelweiss_bake_lib PRIVATE -Wall -Wextra -Wpedantic)
@@ -93,6 +94,11 @@ find_package(Threads REQUIRED)
 add_executable(edelweiss-bake src/bake/main.cpp)
 target_compile_options(edelweiss-bake PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(edelweiss-bake PRIVATE edelweiss_bake_lib CLI11::CLI11 Threads::Threads)
+
+option(EDELWEISS_BAKE_ASSETS "Bake the museum's assets as part of the build" ON)
+if(EDELWEISS_BAKE_ASSETS)
+  add_subdirectory(assets)
+endif()
 
 if(EDELWEISS_TESTS)
   enable_testing()

@@ -10,6 +10,28 @@ add_executable(unit_tests
 target_link_libraries(unit_tests PRIVATE edelweiss_core GTest::gtest_main)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(bake_tests unit/test_bake.cpp)
+target_link_libraries(bake_tests PRIVATE edelweiss_bake_lib GTest::gtest_main)
+if(EDELWEISS_BAKE_ASSETS)
+  target_compile_definitions(bake_tests PRIVATE EDELWEISS_ASSET_DIR="${CMAKE_BINARY_DIR}/assets")
+  add_dependencies(bake_tests assets)
+endif()
+gtest_discover_tests(bake_tests DISCOVERY_TIMEOUT 60)
+
+# The scene against the Khronos glTF validator (npm gltf-validator, fetched into the build).
+find_program(NPM npm)
+find_program(NODE node)
+if(EDELWEISS_BAKE_ASSETS AND NPM AND NODE)
+  set(GLTF_VALIDATOR ${CMAKE_BINARY_DIR}/node/node_modules/gltf-validator)
+  add_custom_command(OUTPUT ${GLTF_VALIDATOR}/package.json
+    COMMAND ${NPM} install --no-audit --no-fund --prefix ${CMAKE_BINARY_DIR}/node gltf-validator@2.0.0-dev.3.10
+    COMMENT "Fetching the Khronos glTF validator"
+    VERBATIM)
+  add_custom_target(gltf_validator ALL DEPENDS ${GLTF_VALIDATOR}/package.json)
+  add_test(NAME assets.scene_validates
+    COMMAND ${NODE} ${CMAKE_CURRENT_SOURCE_DIR}/validate_gltf.mjs ${GLTF_VALIDATOR} ${CMAKE_BINARY_DIR}/assets/museum.gltf)
+endif()
+
 # GL tests render headless through EGL (llvmpipe on the CI machines), small frames.
 add_executable(gl_tests
   gl/test_lighting.cpp

@@ -2,7 +2,9 @@
 //   edelweiss-bake model assets/models/raptor.json --out DIR [--cache DIR]
 // sculpts (or reads the PLY of) the detailed mesh, reduces it, lays out its atlas, bakes the
 // normal, albedo and specular maps from the detailed surface, and writes NAME.ewmesh,
-// NAME_normal.dds, NAME_albedo.dds, NAME_specular.dds and NAME.bake.json (the figures).
+// NAME_normal.dds, NAME_albedo.dds, NAME_specular.dds and NAME.bake.json (the figures);
+//   edelweiss-bake scene assets/scene.json --models DIR --out DIR/museum.gltf
+// writes the glTF scene that places them.
 #include <CLI/CLI.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
@@ -20,6 +22,7 @@
 #include "mesh_format.hpp"
 #include "ply.hpp"
 #include "reduce.hpp"
+#include "scene_gltf.hpp"
 #include "surface_nets.hpp"
 #include "textures.hpp"
 
@@ -150,9 +153,7 @@ int bakeModel(const std::filesystem::path& manifest, const std::filesystem::path
       {"searchDistance", reach},
       {"largestDistance", maps.largestDistance},
       {"meanNormalAngleWithMap", fid.meanAngleWithMap},
-      {"meanNormalAngleWithoutMap", fid.meanAngleWithoutMap},
-      {"seconds", {{"detailed", detailSeconds}, {"reduce", reduceSeconds}, {"atlas", atlasSeconds}, {"bake", bakeSeconds},
-                   {"compress", compressSeconds}, {"fidelity", fidelitySeconds}, {"total", since(t0)}}}};
+      {"meanNormalAngleWithoutMap", fid.meanAngleWithoutMap}};  // no times: the same inputs give the same bytes
   const std::string text = figures.dump(2) + "\n";
   write(name + ".bake.json", std::vector<uint8_t>(text.begin(), text.end()));
   std::printf("%s: normals %.1f degrees off the detailed mesh with the map, %.1f without\n", name.c_str(),
@@ -162,6 +163,7 @@ int bakeModel(const std::filesystem::path& manifest, const std::filesystem::path
               name.c_str(), d.mesh.indices.size() / 3, low.mesh.indices.size() / 3, atlas.charts, 100.0 * check.utilisation,
               check.overlappingTexels, maps.rays, maps.missed, maps.largestDistance * 1000.0, since(t0), detailSeconds,
               reduceSeconds, atlasSeconds, bakeSeconds, compressSeconds);
+  std::printf("%s: fidelity check %.1f s\n", name.c_str(), fidelitySeconds);
   return 0;
 }
 
@@ -177,8 +179,18 @@ int main(int argc, char** argv) {
   model->add_option("manifest", manifest, "assets/models/NAME.json")->required();
   model->add_option("--out", out, "Directory for the baked files")->required();
   model->add_option("--cache", cache, "Directory holding fetched sources (the dragon's PLY)");
+  std::string layout, models;
+  auto* scene = app.add_subcommand("scene", "Write the museum's glTF scene from the layout and the baked models");
+  scene->add_option("layout", layout, "assets/scene.json")->required();
+  scene->add_option("--models", models, "Directory of the baked models")->required();
+  scene->add_option("--out", out, "The .gltf to write (its .bin goes beside it)")->required();
   CLI11_PARSE(app, argc, argv);
   try {
+    if (app.got_subcommand(scene)) {
+      ew::bake::writeSceneGltf(layout, models, out);
+      std::printf("wrote %s\n", out.c_str());
+      return 0;
+    }
     return bakeModel(manifest, out, cache, threads);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "edelweiss-bake: %s\n", e.what());

@@ -1,0 +1,218 @@
+#include "scene_gltf.hpp"
+
+#include <tiny_gltf.h>
+
+#include <glm/gtc/quaternion.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+
+#include "mesh_format.hpp"
+
+namespace ew::bake {
+
+namespace {
+using nlohmann::json;
+
+glm::vec3 vec3Of(const json& j, const std::string& where) {
+  if (!j.is_array() || j.size() != 3) throw std::runtime_error(where + ": expected [x, y, z]");
+  return {j[0].get<float>(), j[1].get<float>(), j[2].get<float>()};
+}
+
+struct Writer {
+  tinygltf::Model model;
+  std::vector<unsigned char>& bin() { return model.buffers[0].data; }
+
+  int view(const void* data, size_t bytes, int target) {
+    auto& b = bin();
+    while (b.size() % 4) b.push_back(0);
+    tinygltf::BufferView v;
+    v.buffer = 0;
+    v.byteOffset = b.size();
+    v.byteLength = bytes;
+    v.target = target;
+    b.insert(b.end(), static_cast<const unsigned char*>(data), static_cast<const unsigned char*>(data) + bytes);
+    model.bufferViews.push_back(v);
+    return static_cast<int>(model.bufferViews.size() - 1);
+  }
+
+  int accessor(int bufferView, size_t offset, size_t count, int componentType, int type, size_t stride = 0) {
+    tinygltf::Accessor a;
+    a.bufferView = bufferView;
+    a.byteOffset = offset;
+    a.count = count;
+    a.componentType = componentType;
+    a.type = type;
+    if (stride) model.bufferViews[static_cast<size_t>(bufferView)].byteStride = stride;
+    model.accessors.push_back(a);
+    return static_cast<int>(model.accessors.size() - 1);
+  }
+
+  int texture(const std::string& uri) {
+    tinygltf::Image img;
+    img.uri = uri;
+    img.mimeType = "image/vnd-ms.dds";
+    model.images.push_back(img);
+    tinygltf::Texture t;
+    t.extensions["MSFT_texture_dds"] = tinygltf::Value(tinygltf::Value::Object{{"source", tinygltf::Value(static_cast<int>(model.images.size() - 1))}});
+    model.textures.push_back(t);
+    return static_cast<int>(model.textures.size() - 1);
+  }
+
+  int mesh(const std::string& name, const MeshData& m, int material) {
+    const int vv = view(m.vertices.data(), m.vertices.size() * sizeof(Vertex), TINYGLTF_TARGET_ARRAY_BUFFER);
+    const int iv = view(m.indices.data(), m.indices.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+    tinygltf::Primitive p;
+    p.mode = TINYGLTF_MODE_TRIANGLES;
+    p.material = material;
+    const int pos = accessor(vv, offsetof(Vertex, position), m.vertices.size(), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, sizeof(Vertex));
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (const Vertex& v : m.vertices) lo = glm::min(lo, v.position), hi = glm::max(hi, v.position);
+    model.accessors[static_cast<size_t>(pos)].minValues = {lo.x, lo.y, lo.z};
+    model.accessors[static_cast<size_t>(pos)].maxValues = {hi.x, hi.y, hi.z};
+    p.attributes["POSITION"] = pos;
+    p.attributes["NORMAL"] = accessor(vv, offsetof(Vertex, normal), m.vertices.size(), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3);
+    p.attributes["TANGENT"] = accessor(vv, offsetof(Vertex, tangent), m.vertices.size(), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4);
+    p.attributes["TEXCOORD_0"] = accessor(vv, offsetof(Vertex, uv), m.vertices.size(), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2);
+    p.indices = accessor(iv, 0, m.indices.size(), TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR);
+    tinygltf::Mesh mesh;
+    mesh.name = name;
+    mesh.primitives.push_back(p);
+    model.meshes.push_back(mesh);
+    return static_cast<int>(model.meshes.size() - 1);
+  }
+};
+
+// glTF wants unit normals and tangents with w = +-1 exactly; ours are, this makes sure.
+void tidy(MeshData& m) {
+  for (Vertex& v : m.vertices) {
+    v.normal = glm::normalize(v.normal);
+    v.tangent = glm::vec4(glm::normalize(glm::vec3(v.tangent)), v.tangent.w < 0 ? -1.0f : 1.0f);
+  }
+}
+}  // namespace
+
+void writeSceneGltf(const std::filesystem::path& layoutPath, const std::filesystem::path& models, const std::filesystem::path& out) {
+  std::ifstream in(layoutPath);
+  if (!in) throw std::runtime_error(layoutPath.string() + ": cannot open");
+  json layout;
+  try {
+    layout = json::parse(in);
+  } catch (const json::exception& e) {
+    throw std::runtime_error(layoutPath.string() + ": not valid JSON (" + e.what() + ")");
+  }
+  const std::string where = layoutPath.string();
+  Writer w;
+  w.model.asset.version = "2.0";
+  w.model.asset.generator = "edelweiss-bake";
+  w.model.buffers.resize(1);
+  w.model.buffers[0].uri = out.stem().string() + ".bin";
+  w.model.extensionsUsed = {"KHR_lights_punctual", "MSFT_texture_dds"};
+  tinygltf::Scene scene;
+  scene.name = "museum";
+
+  // The room.
+  const json room = layout.at("room");
+  const glm::vec3 lo = vec3Of(room.at("min"), where + ".room.min"), hi = vec3Of(room.at("max"), where + ".room.max");
+  {
+    tinygltf::Material mat;
+    mat.name = "room";
+    const glm::vec3 a = vec3Of(room.value("albedo", json::array({0.6, 0.6, 0.6})), where + ".room.albedo");
+    mat.pbrMetallicRoughness.baseColorFactor = {a.x, a.y, a.z, 1.0};
+    mat.pbrMetallicRoughness.metallicFactor = 0.0;
+    w.model.materials.push_back(mat);
+    MeshData box = makeBox((hi - lo) * 0.5f, true);
+    tidy(box);
+    tinygltf::Node node;
+    node.name = "room";
+    node.mesh = w.mesh("room", box, 0);
+    const glm::vec3 c = (lo + hi) * 0.5f;
+    node.translation = {c.x, c.y, c.z};
+    w.model.nodes.push_back(node);
+    scene.nodes.push_back(0);
+  }
+
+  // One mesh and material per model, shared by its instances.
+  std::map<std::string, int> meshOf;
+  const auto meshFor = [&](const std::string& name) {
+    if (auto it = meshOf.find(name); it != meshOf.end()) return it->second;
+    MeshFile f;
+    std::string error;
+    if (!loadMeshFile(models / (name + ".ewmesh"), f, error)) throw std::runtime_error(error);
+    tidy(f.mesh);
+    tinygltf::Material mat;
+    mat.name = name;
+    mat.pbrMetallicRoughness.baseColorTexture.index = w.texture(name + "_albedo.dds");
+    mat.pbrMetallicRoughness.metallicFactor = 0.0;
+    mat.normalTexture.index = w.texture(name + "_normal.dds");
+    // glTF has no slot for a Blinn-Phong specular map; the renderer finds it here.
+    mat.extras = tinygltf::Value(tinygltf::Value::Object{{"specularTexture", tinygltf::Value(w.texture(name + "_specular.dds"))}});
+    w.model.materials.push_back(mat);
+    const int mesh = w.mesh(name, f.mesh, static_cast<int>(w.model.materials.size() - 1));
+    meshOf[name] = mesh;
+    return mesh;
+  };
+  std::map<std::string, int> count;
+  size_t index = 0;
+  for (const json& inst : layout.at("instances")) {
+    const std::string at = where + ".instances[" + std::to_string(index++) + "]";
+    const std::string name = inst.at("model").get<std::string>();
+    const glm::vec3 p = vec3Of(inst.at("position"), at + ".position");
+    float yaw = inst.value("yaw", 0.0f);
+    if (inst.contains("face")) {  // models face +Z: turn +Z towards the point
+      const glm::vec3 d = vec3Of(inst["face"], at + ".face") - p;
+      yaw = glm::degrees(std::atan2(d.x, d.z));
+    }
+    tinygltf::Node node;
+    node.name = name + "." + std::to_string(++count[name]);
+    node.mesh = meshFor(name);
+    node.translation = {p.x, p.y, p.z};
+    const glm::quat q = glm::angleAxis(glm::radians(yaw), glm::vec3(0, 1, 0));
+    node.rotation = {q.x, q.y, q.z, q.w};
+    if (inst.contains("scale")) {
+      const glm::vec3 s = vec3Of(inst["scale"], at + ".scale");
+      node.scale = {s.x, s.y, s.z};
+    }
+    w.model.nodes.push_back(node);
+    scene.nodes.push_back(static_cast<int>(w.model.nodes.size() - 1));
+  }
+
+  // The light.
+  const json light = layout.at("light");
+  tinygltf::Light l;
+  l.name = "light";
+  l.type = "point";
+  const glm::vec3 col = vec3Of(light.at("color"), where + ".light.color");
+  l.color = {col.x, col.y, col.z};
+  l.intensity = light.value("intensity", 1.0);
+  const glm::vec3 att = vec3Of(light.value("attenuation", json::array({1, 0, 0})), where + ".light.attenuation");
+  l.extras = tinygltf::Value(tinygltf::Value::Object{
+      {"attenuation", tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(att.x), tinygltf::Value(att.y), tinygltf::Value(att.z)})}});
+  w.model.lights.push_back(l);
+  tinygltf::Node lightNode;
+  lightNode.name = "light";
+  const glm::vec3 lp = vec3Of(light.at("position"), where + ".light.position");
+  lightNode.translation = {lp.x, lp.y, lp.z};
+  lightNode.extensions["KHR_lights_punctual"] = tinygltf::Value(tinygltf::Value::Object{{"light", tinygltf::Value(0)}});
+  w.model.nodes.push_back(lightNode);
+  scene.nodes.push_back(static_cast<int>(w.model.nodes.size() - 1));
+
+  w.model.scenes.push_back(scene);
+  w.model.defaultScene = 0;
+
+  // Written into a scratch directory and moved into place, so a failure leaves nothing half-written.
+  const std::filesystem::path scratch = out.parent_path() / ("." + out.stem().string() + ".partial");
+  std::filesystem::create_directories(scratch);
+  tinygltf::TinyGLTF gltf;
+  gltf.SetImageWriter(nullptr, nullptr);  // the images are the baked DDS files, already there
+  if (!gltf.WriteGltfSceneToFile(&w.model, (scratch / out.filename()).string(), false, false, true, false))
+    throw std::runtime_error(out.string() + ": tinygltf could not write the scene");
+  std::filesystem::rename(scratch / w.model.buffers[0].uri, out.parent_path() / w.model.buffers[0].uri);
+  std::filesystem::rename(scratch / out.filename(), out);
+  std::filesystem::remove_all(scratch);
+}
+
+}  // namespace ew::bake

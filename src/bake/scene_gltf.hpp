@@ -1,0 +1,14 @@
+// The museum as a glTF 2.0 scene, written with tinygltf: one mesh per baked model (positions,
+// normals, tangents, uv, indices in one .bin), shared by every node that places it, so a renderer
+// can instance it; materials point at the baked DDS maps through MSFT_texture_dds; the room is
+// a box seen from inside; the point light is a KHR_lights_punctual light.
+#pragma once
+#include <filesystem>
+
+namespace ew::bake {
+
+// Reads `layout` (assets/scene.json) and the baked NAME.ewmesh files in `models`; writes
+// `out` (.gltf) and its .bin beside it. Throws std::runtime_error naming the file at fault.
+void writeSceneGltf(const std::filesystem::path& layout, const std::filesystem::path& models, const std::filesystem::path& out);
+
+}  // namespace ew::bake
