@@ -16,6 +16,7 @@ struct Chart {
   glm::vec3 u{1, 0, 0}, v{0, 1, 0};   // projection axes
   glm::vec2 lo{0.0f}, hi{0.0f};       // projected bounds (metres)
   glm::vec2 offset{0.0f};             // packed position (texels)
+  bool turned = false;                // packed a quarter turn round
 };
 
 // The mean of the triangle's (smooth) vertex normals: steadier than the face normal on a
@@ -79,7 +80,9 @@ void project(const MeshData& m, Chart& c) {
 }
 
 glm::vec2 uvOf(const Chart& c, glm::vec3 p, float scale) {
-  return c.offset + (glm::vec2(glm::dot(p, c.u), glm::dot(p, c.v)) - c.lo) * scale;
+  glm::vec2 q = (glm::vec2(glm::dot(p, c.u), glm::dot(p, c.v)) - c.lo) * scale;
+  if (c.turned) q = glm::vec2((c.hi.y - c.lo.y) * scale - q.y, q.x);  // a rotation: orientation kept
+  return c.offset + q;
 }
 
 // Triangles that the chart's projection turns over (their face points away from the chart).
@@ -96,7 +99,8 @@ std::vector<uint32_t> flipped(const MeshData& m, const Chart& c) {
 // The chart's triangles that cover a texel centre an earlier triangle of the chart already
 // covers, at `scale` texels per metre with the chart at a whole-texel offset as pack() places it.
 std::vector<uint32_t> folded(const MeshData& m, const Chart& c, float scale) {
-  const glm::ivec2 dim = glm::ivec2(glm::ceil((c.hi - c.lo) * scale)) + 2;
+  glm::ivec2 dim = glm::ivec2(glm::ceil((c.hi - c.lo) * scale)) + 2;
+  if (c.turned) std::swap(dim.x, dim.y);
   std::vector<uint8_t> hit(static_cast<size_t>(dim.x) * static_cast<size_t>(dim.y), 0);
   Chart local = c;
   local.offset = glm::vec2(1.0f);
@@ -121,23 +125,49 @@ std::vector<uint32_t> folded(const MeshData& m, const Chart& c, float scale) {
   return out;
 }
 
-// Shelf packing of the charts (sorted tallest first) at `scale`; returns the height used.
+// Skyline packing (largest first): each chart goes where its bottom edge can sit lowest on
+// the outline of what is packed, upright or turned; returns the height used (or more than
+// `size` when a chart is wider than the square).
 float pack(std::vector<Chart>& charts, const std::vector<size_t>& order, float scale, int size, int gutter) {
-  float x = 0, y = 0, shelf = 0;
+  std::vector<int> sky(static_cast<size_t>(size), 0);
+  std::vector<int> window;  // indices of a monotone queue, for the sliding maximum
+  int top = 0;
   for (size_t i : order) {
     Chart& c = charts[i];
-    // Whole texels, so a chart samples the texel grid exactly as injective() tested it.
     const glm::vec2 extent = glm::ceil((c.hi - c.lo) * scale) + static_cast<float>(2 * gutter + 1);
-    if (x + extent.x > static_cast<float>(size)) {
-      x = 0;
-      y += shelf;
-      shelf = 0;
+    // Longer than the square's side: it fits neither upright nor turned (and would overflow int).
+    if (std::max(extent.x, extent.y) > static_cast<float>(size)) return static_cast<float>(size) * 2.0f;
+    const glm::ivec2 box(extent);
+    int bestTop = INT32_MAX, bestY = 0, bestX = 0;
+    bool bestTurned = false;
+    for (bool turned : {false, true}) {
+      const int w = turned ? box.y : box.x, h = turned ? box.x : box.y;
+      if (w > size) continue;
+      // Sliding maximum of sky[x - w + 1, x]: where the chart's bottom would rest.
+      window.clear();
+      size_t head = 0;
+      for (int x = 0; x < size; ++x) {
+        while (window.size() > head && sky[static_cast<size_t>(window.back())] <= sky[static_cast<size_t>(x)]) window.pop_back();
+        window.push_back(x);
+        if (window[head] <= x - w) ++head;
+        if (x < w - 1) continue;
+        const int y = sky[static_cast<size_t>(window[head])];
+        if (y + h < bestTop) {
+          bestTop = y + h;
+          bestY = y;
+          bestX = x - w + 1;
+          bestTurned = turned;
+        }
+      }
     }
-    c.offset = glm::vec2(x, y) + static_cast<float>(gutter);
-    x += extent.x;
-    shelf = std::max(shelf, extent.y);
+    if (bestTop == INT32_MAX) return static_cast<float>(size) * 2.0f;
+    c.turned = bestTurned;
+    const int w = bestTurned ? box.y : box.x;
+    for (int x = bestX; x < bestX + w; ++x) sky[static_cast<size_t>(x)] = bestTop;
+    c.offset = glm::vec2(bestX + gutter, bestY + gutter);
+    top = std::max(top, bestTop);
   }
-  return y + shelf;
+  return static_cast<float>(top);
 }
 }  // namespace
 
@@ -208,17 +238,17 @@ Atlas buildAtlas(const MeshData& m, int size, int gutter) {
           next.push_back(std::move(single));
         }
       }
-      next.push_back(std::move(c));
+      // A chart of degenerate (zero-area) triangles loses them all: nothing is left to place.
+      if (!c.triangles.empty()) next.push_back(std::move(c));
     }
     charts = std::move(next);
     std::vector<size_t> order(charts.size());
     std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-      return (charts[a].hi.y - charts[a].lo.y) > (charts[b].hi.y - charts[b].lo.y);
-    });
+    const auto longest = [&](size_t k) { return std::max(charts[k].hi.x - charts[k].lo.x, charts[k].hi.y - charts[k].lo.y); };
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return longest(a) > longest(b); });
     // The largest density at which the shelves fit, by bisection.
     float lo = 0.0f, hi = std::sqrt(static_cast<float>(size) * static_cast<float>(size) / std::max(totalArea, 1e-12f));
-    for (int i = 0; i < 32; ++i) {
+    for (int i = 0; i < 20; ++i) {
       const float mid = 0.5f * (lo + hi);
       (pack(charts, order, mid, size, gutter) <= static_cast<float>(size) ? lo : hi) = mid;
     }
