@@ -80,6 +80,7 @@ add_library(edelweiss_bake_lib STATIC
   src/bake/textures.cpp
   src/bake/fidelity.cpp
   src/bake/scene_gltf.cpp
+  src/bake/materials.cpp
 )
 target_include_directories(edelweiss_bake_lib PUBLIC src/bake)
 target_compile_options(edelweiss_bake_lib PRIVATE -Wall -Wextra -Wpedantic)

@@ -32,9 +32,23 @@ foreach(model raptor anubis pedestal dragon)
   list(APPEND baked ${outputs})
 endforeach()
 
+foreach(material floor walls ceiling)
+  set(outputs)
+  foreach(map albedo normal height specular)
+    list(APPEND outputs ${ASSET_OUT}/${material}_${map}.dds)
+  endforeach()
+  add_custom_command(OUTPUT ${outputs}
+    COMMAND edelweiss-bake material ${CMAKE_CURRENT_SOURCE_DIR}/materials/${material}.json --out ${ASSET_OUT}
+    DEPENDS edelweiss-bake ${CMAKE_CURRENT_SOURCE_DIR}/materials/${material}.json
+    COMMENT "Making the ${material} material"
+    VERBATIM)
+  list(APPEND baked ${outputs})
+endforeach()
+
 add_custom_command(OUTPUT ${ASSET_OUT}/museum.gltf ${ASSET_OUT}/museum.bin
   COMMAND edelweiss-bake scene ${CMAKE_CURRENT_SOURCE_DIR}/scene.json --models ${ASSET_OUT} --out ${ASSET_OUT}/museum.gltf
-  DEPENDS edelweiss-bake ${CMAKE_CURRENT_SOURCE_DIR}/scene.json ${baked}
+  DEPENDS edelweiss-bake ${CMAKE_CURRENT_SOURCE_DIR}/scene.json ${CMAKE_CURRENT_SOURCE_DIR}/materials/floor.json
+          ${CMAKE_CURRENT_SOURCE_DIR}/materials/walls.json ${CMAKE_CURRENT_SOURCE_DIR}/materials/ceiling.json ${baked}
   COMMENT "Writing the museum scene"
   VERBATIM)
 add_custom_target(assets ALL DEPENDS ${baked} ${ASSET_OUT}/museum.gltf)

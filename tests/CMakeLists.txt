@@ -12,6 +12,7 @@ gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(bake_tests unit/test_bake.cpp)
 target_link_libraries(bake_tests PRIVATE edelweiss_bake_lib GTest::gtest_main)
+target_compile_definitions(bake_tests PRIVATE EDELWEISS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 if(EDELWEISS_BAKE_ASSETS)
   target_compile_definitions(bake_tests PRIVATE EDELWEISS_ASSET_DIR="${CMAKE_BINARY_DIR}/assets")
   add_dependencies(bake_tests assets)

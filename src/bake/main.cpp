@@ -17,6 +17,7 @@
 #include "atlas.hpp"
 #include "bake_maps.hpp"
 #include "fidelity.hpp"
+#include "materials.hpp"
 #include "file_io.hpp"
 #include "image_io.hpp"
 #include "mesh_format.hpp"
@@ -167,6 +168,23 @@ int bakeModel(const std::filesystem::path& manifest, const std::filesystem::path
   return 0;
 }
 
+// NAME_albedo.dds, NAME_normal.dds, NAME_height.dds, NAME_specular.dds.
+int bakeMaterial(const std::filesystem::path& recipe, const std::filesystem::path& outDir, int threads) {
+  const auto t0 = Clock::now();
+  const ew::bake::SurfaceMaps s = ew::bake::makeSurface(recipe);
+  std::filesystem::create_directories(outDir);
+  std::string error;
+  const auto write = [&](const std::string& file, const ew::DdsImage& img) {
+    if (!ew::writeFileAtomic(outDir / (s.name + file), ew::encodeDds(img), error)) throw std::runtime_error(error);
+  };
+  write("_albedo.dds", ew::bake::compressColour(s.albedo, s.size, true, threads));
+  write("_normal.dds", ew::bake::compressNormalMap(s.normal, s.size, threads));
+  write("_height.dds", ew::bake::compressHeight(s.height, s.size, threads));
+  write("_specular.dds", ew::bake::compressGrey(s.specular, s.size, threads));
+  std::printf("%s: %dx%d maps covering %.2f x %.2f m, %.1f s\n", s.name.c_str(), s.size, s.size, s.period.x, s.period.y, since(t0));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -179,6 +197,10 @@ int main(int argc, char** argv) {
   model->add_option("manifest", manifest, "assets/models/NAME.json")->required();
   model->add_option("--out", out, "Directory for the baked files")->required();
   model->add_option("--cache", cache, "Directory holding fetched sources (the dragon's PLY)");
+  std::string recipe;
+  auto* material = app.add_subcommand("material", "Make a room material's maps from its recipe (assets/materials/NAME.json)");
+  material->add_option("recipe", recipe, "assets/materials/NAME.json")->required();
+  material->add_option("--out", out, "Directory for the maps")->required();
   std::string layout, models;
   auto* scene = app.add_subcommand("scene", "Write the museum's glTF scene from the layout and the baked models");
   scene->add_option("layout", layout, "assets/scene.json")->required();
@@ -186,6 +208,7 @@ int main(int argc, char** argv) {
   scene->add_option("--out", out, "The .gltf to write (its .bin goes beside it)")->required();
   CLI11_PARSE(app, argc, argv);
   try {
+    if (app.got_subcommand(material)) return bakeMaterial(recipe, out, threads);
     if (app.got_subcommand(scene)) {
       ew::bake::writeSceneGltf(layout, models, out);
       std::printf("wrote %s\n", out.c_str());

@@ -114,23 +114,54 @@ void writeSceneGltf(const std::filesystem::path& layoutPath, const std::filesyst
   tinygltf::Scene scene;
   scene.name = "museum";
 
-  // The room.
+  // The room: floor, walls and ceiling as three primitives of one mesh, each with its tiling
+  // material; uv in metres divided by the material's period, so one texture square is one period.
   const json room = layout.at("room");
   const glm::vec3 lo = vec3Of(room.at("min"), where + ".room.min"), hi = vec3Of(room.at("max"), where + ".room.max");
   {
-    tinygltf::Material mat;
-    mat.name = "room";
-    const glm::vec3 a = vec3Of(room.value("albedo", json::array({0.6, 0.6, 0.6})), where + ".room.albedo");
-    mat.pbrMetallicRoughness.baseColorFactor = {a.x, a.y, a.z, 1.0};
-    mat.pbrMetallicRoughness.metallicFactor = 0.0;
-    w.model.materials.push_back(mat);
-    MeshData box = makeBox((hi - lo) * 0.5f, true);
-    tidy(box);
+    const MeshData box = makeBox((hi - lo) * 0.5f, true);  // faces: +x, -x, +y (ceiling), -y (floor), +z, -z
+    tinygltf::Mesh mesh;
+    mesh.name = "room";
+    for (const char* part : {"floor", "walls", "ceiling"}) {
+      const std::filesystem::path recipe = layoutPath.parent_path() / room.at(part).get<std::string>();
+      std::ifstream rf(recipe);
+      if (!rf) throw std::runtime_error(recipe.string() + ": cannot open");
+      const json r = json::parse(rf, nullptr, false);
+      if (r.is_discarded() || !r.contains("period") || !r.contains("name")) throw std::runtime_error(recipe.string() + ": needs name and period");
+      const std::string name = r["name"].get<std::string>();
+      const glm::vec2 period(r["period"][0].get<float>(), r["period"][1].get<float>());
+      const std::vector<int> faces = std::string(part) == "floor" ? std::vector<int>{3}
+                                     : std::string(part) == "ceiling" ? std::vector<int>{2} : std::vector<int>{0, 1, 4, 5};
+      MeshData piece;
+      for (int f : faces) {
+        const auto base = static_cast<uint32_t>(piece.vertices.size());
+        for (int k = 0; k < 4; ++k) {
+          Vertex v = box.vertices[static_cast<size_t>(f * 4 + k)];
+          v.position += (lo + hi) * 0.5f;
+          v.uv /= period;
+          piece.vertices.push_back(v);
+        }
+        for (int k = 0; k < 6; ++k) piece.indices.push_back(base + box.indices[static_cast<size_t>(f * 6 + k)] - static_cast<uint32_t>(f * 4));
+      }
+      tidy(piece);
+      tinygltf::Material mat;
+      mat.name = name;
+      mat.pbrMetallicRoughness.baseColorTexture.index = w.texture(name + "_albedo.dds");
+      mat.pbrMetallicRoughness.metallicFactor = 0.0;
+      mat.normalTexture.index = w.texture(name + "_normal.dds");
+      mat.extras = tinygltf::Value(tinygltf::Value::Object{
+          {"specularTexture", tinygltf::Value(w.texture(name + "_specular.dds"))},
+          {"heightTexture", tinygltf::Value(w.texture(name + "_height.dds"))},
+          {"parallaxDepth", tinygltf::Value(r.value("depth", 0.0) / period.x)}});  // in uv units
+      w.model.materials.push_back(mat);
+      const int primitiveMesh = w.mesh(name, piece, static_cast<int>(w.model.materials.size() - 1));
+      mesh.primitives.push_back(w.model.meshes[static_cast<size_t>(primitiveMesh)].primitives[0]);
+      w.model.meshes.pop_back();
+    }
+    w.model.meshes.push_back(mesh);
     tinygltf::Node node;
     node.name = "room";
-    node.mesh = w.mesh("room", box, 0);
-    const glm::vec3 c = (lo + hi) * 0.5f;
-    node.translation = {c.x, c.y, c.z};
+    node.mesh = static_cast<int>(w.model.meshes.size() - 1);
     w.model.nodes.push_back(node);
     scene.nodes.push_back(0);
   }

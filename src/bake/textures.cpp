@@ -68,6 +68,7 @@ glm::vec3 renormalise(glm::vec3 n) {
   return l > 0.0f ? n / l : glm::vec3(0, 0, 1);
 }
 glm::vec3 same3(glm::vec3 v) { return v; }
+float same1(float v) { return v; }
 }  // namespace
 
 DdsImage compressNormalMap(const std::vector<glm::vec3>& normals, int size, int threads) {
@@ -103,6 +104,16 @@ DdsImage compressGrey(const std::vector<float>& values, int size, int threads) {
   std::vector<glm::vec3> rgb(values.size());
   for (size_t i = 0; i < values.size(); ++i) rgb[i] = glm::vec3(values[i]);
   return compressColour(rgb, size, false, threads);
+}
+
+DdsImage compressHeight(const std::vector<float>& values, int size, int threads) {
+  std::vector<std::vector<uint8_t>> rgba;
+  for (const auto& level : mipChain(values, size, same1)) {
+    std::vector<uint8_t> px(level.size() * 4);
+    for (size_t i = 0; i < level.size(); ++i) px[i * 4] = px[i * 4 + 1] = px[i * 4 + 2] = px[i * 4 + 3] = unorm8(level[i]);
+    rgba.push_back(std::move(px));
+  }
+  return compress(rgba, size, BlockFormat::Dxt5, false, threads, nullptr);
 }
 
 std::vector<uint8_t> decompressLevel(const DdsImage& image, int level) {

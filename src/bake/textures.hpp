@@ -14,6 +14,9 @@ namespace ew::bake {
 DdsImage compressNormalMap(const std::vector<glm::vec3>& normals, int size, int threads);
 DdsImage compressColour(const std::vector<glm::vec3>& linear, int size, bool srgb, int threads);
 DdsImage compressGrey(const std::vector<float>& values, int size, int threads);
+// Height for parallax mapping: DXT5 with the height in alpha (8-bit interpolated, far finer
+// than DXT1's colour endpoints) and as grey in rgb so it reads in any viewer.
+DdsImage compressHeight(const std::vector<float>& values, int size, int threads);
 
 // Decodes one mip level back to RGBA8 (for tests and the fidelity figures).
 std::vector<uint8_t> decompressLevel(const DdsImage& image, int level);

@@ -231,6 +231,41 @@ TEST(Textures, FullMipChainsThatRoundTrip) {
 }  // namespace
 }  // namespace ew::bake
 
+#ifdef EDELWEISS_SOURCE_DIR
+#include "materials.hpp"
+
+namespace ew::bake {
+namespace {
+
+// The square repeats without a seam: the step across the wrap is no larger than the steps
+// inside; the joints sit below the faces; normals tilt only where the height changes.
+TEST(RoomMaterials, TileSeamlesslyWithJointsBelowTheFaces) {
+  for (const char* name : {"floor", "walls", "ceiling"}) {
+    const SurfaceMaps m = makeSurface(std::string(EDELWEISS_SOURCE_DIR) + "/assets/materials/" + name + ".json");
+    const int n = m.size;
+    const auto h = [&](int x, int y) { return m.height[static_cast<size_t>(y) * static_cast<size_t>(n) + static_cast<size_t>(x)]; };
+    float inside = 0, across = 0;
+    for (int y = 0; y < n; ++y) {
+      for (int x = 0; x + 1 < n; ++x) inside = std::max(inside, std::abs(h(x + 1, y) - h(x, y)));
+      across = std::max(across, std::abs(h(0, y) - h(n - 1, y)));
+    }
+    EXPECT_LE(across, inside + 1e-6f) << name << ": a seam where the square wraps";
+    float lo = 1, hi = 0;
+    for (float v : m.height) lo = std::min(lo, v), hi = std::max(hi, v);
+    EXPECT_GE(lo, 0.0f);
+    EXPECT_LE(hi, 1.0f);
+    for (const glm::vec3& v : m.normal) ASSERT_NEAR(glm::length(v), 1.0f, 1e-4f);
+    if (std::string(name) != "ceiling") {
+      EXPECT_LT(h(0, 0), 0.2f) << name << ": the corner of the square is a joint";
+      EXPECT_GT(h(n / 4, n / 8 + 1), 0.5f) << name << ": inside a tile";
+    }
+  }
+}
+
+}  // namespace
+}  // namespace ew::bake
+#endif
+
 #ifdef EDELWEISS_ASSET_DIR
 #include <filesystem>
 
@@ -256,6 +291,14 @@ TEST(BakedAssets, LoadWithTheRuntimeLoaders) {
       EXPECT_EQ(img.normalMap, std::string(map) == "_normal.dds");
     }
   }
+  for (const char* name : {"floor", "walls", "ceiling"})
+    for (const char* map : {"_albedo.dds", "_normal.dds", "_height.dds", "_specular.dds"}) {
+      DdsImage img;
+      std::string error;
+      ASSERT_TRUE(loadDdsFile(dir / (std::string(name) + map), img, error)) << error;
+      EXPECT_EQ(img.width, 1024);
+      EXPECT_EQ(img.levels, 11);
+    }
 }
 
 }  // namespace
