@@ -77,6 +77,7 @@ add_library(edelweiss_bake_lib STATIC
   src/bake/reduce.cpp
   src/bake/atlas.cpp
   src/bake/bake_maps.cpp
+  src/bake/raycast.cpp
   src/bake/textures.cpp
   src/bake/fidelity.cpp
   src/bake/scene_gltf.cpp

@@ -1,12 +1,11 @@
 #include "bake_maps.hpp"
 
-#include <embree3/rtcore.h>
-
 #include <atomic>
 #include <stdexcept>
 #include <thread>
 
 #include "atlas.hpp"
+#include "raycast.hpp"
 
 namespace ew::bake {
 
@@ -18,32 +17,6 @@ glm::vec3 toTangentSpace(glm::vec3 n, glm::vec3 normal, glm::vec4 tangent) {
 }
 
 namespace {
-struct Embree {
-  RTCDevice device = nullptr;
-  RTCScene scene = nullptr;
-  explicit Embree(const MeshData& m) {
-    device = rtcNewDevice("threads=1");
-    if (!device) throw std::runtime_error("Embree: no device");
-    scene = rtcNewScene(device);
-    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m.vertices.size()));
-    for (size_t i = 0; i < m.vertices.size(); ++i)
-      for (int k = 0; k < 3; ++k) v[i * 3 + static_cast<size_t>(k)] = m.vertices[i].position[k];
-    auto* idx = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), m.indices.size() / 3));
-    std::copy(m.indices.begin(), m.indices.end(), idx);
-    rtcCommitGeometry(g);
-    rtcAttachGeometry(scene, g);
-    rtcReleaseGeometry(g);
-    rtcCommitScene(scene);
-  }
-  ~Embree() {
-    rtcReleaseScene(scene);
-    rtcReleaseDevice(device);
-  }
-  Embree(const Embree&) = delete;
-  Embree& operator=(const Embree&) = delete;
-};
-
 struct Texel {
   uint32_t index;     // y * size + x
   uint32_t triangle;  // of the reduced mesh
@@ -77,13 +50,11 @@ BakedMaps bakeMaps(const MeshData& low, const DetailSource& detail, int size, fl
   for (size_t i = 0; i < n; ++i)
     if (owner[i] >= 0) texels.push_back({static_cast<uint32_t>(i), static_cast<uint32_t>(owner[i]), bary[i]});
 
-  const Embree embree(*detail.mesh);
+  const RayScene rays(*detail.mesh);
   const MeshData& hi = *detail.mesh;
   std::atomic<size_t> next{0}, missed{0};
   std::vector<float> distance(texels.size(), 0.0f);
   const auto work = [&] {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
     constexpr size_t kChunk = 4096;
     for (size_t begin; (begin = next.fetch_add(kChunk)) < texels.size();)
       for (size_t k = begin; k < std::min(begin + kChunk, texels.size()); ++k) {
@@ -94,31 +65,22 @@ BakedMaps bakeMaps(const MeshData& low, const DetailSource& detail, int size, fl
         const glm::vec3 P = a.position * w.x + b.position * w.y + c.position * w.z;
         const glm::vec3 N = glm::normalize(a.normal * w.x + b.normal * w.y + c.normal * w.z);
         const glm::vec4 T = a.tangent * w.x + b.tangent * w.y + c.tangent * w.z;
-        RTCRayHit rh{};
-        const glm::vec3 origin = P + N * reach;
-        rh.ray.org_x = origin.x, rh.ray.org_y = origin.y, rh.ray.org_z = origin.z;
-        rh.ray.dir_x = -N.x, rh.ray.dir_y = -N.y, rh.ray.dir_z = -N.z;
-        rh.ray.tnear = 0.0f;
-        rh.ray.tfar = 2.0f * reach;
-        rh.ray.mask = 0xffffffffu;
-        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        rtcIntersect1(embree.scene, &context, &rh);
         int material = 0;
         glm::vec3 detailNormal = N;
         float offset = 0.0f;  // hit height above the reduced surface
-        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+        RayHit hit;
+        if (!rays.cast(P + N * reach, -N, 2.0f * reach, hit)) {
           ++missed;
         } else {
-          const uint32_t p = rh.hit.primID;
-          const float u = rh.hit.u, v = rh.hit.v;
-          const Vertex &h0 = hi.vertices[hi.indices[p * 3]], &h1 = hi.vertices[hi.indices[p * 3 + 1]],
-                       &h2 = hi.vertices[hi.indices[p * 3 + 2]];
-          detailNormal = glm::normalize(h0.normal * (1 - u - v) + h1.normal * u + h2.normal * v);
+          const Vertex &h0 = hi.vertices[hi.indices[hit.triangle * 3]], &h1 = hi.vertices[hi.indices[hit.triangle * 3 + 1]],
+                       &h2 = hi.vertices[hi.indices[hit.triangle * 3 + 2]];
+          detailNormal = glm::normalize(h0.normal * (1 - hit.u - hit.v) + h1.normal * hit.u + h2.normal * hit.v);
           if (detail.materials) {  // the material of the hit's nearest corner
-            const int corner = (1 - u - v) >= u && (1 - u - v) >= v ? 0 : (u >= v ? 1 : 2);
-            material = (*detail.materials)[hi.indices[p * 3 + static_cast<uint32_t>(corner)]];
+            const float w0 = 1 - hit.u - hit.v;
+            const uint32_t corner = w0 >= hit.u && w0 >= hit.v ? 0 : (hit.u >= hit.v ? 1 : 2);
+            material = (*detail.materials)[hi.indices[hit.triangle * 3 + corner]];
           }
-          offset = reach - rh.ray.tfar;
+          offset = reach - hit.t;
           distance[k] = std::abs(offset);
         }
         const Material& mat = (*detail.table)[static_cast<size_t>(material)];

@@ -1,63 +1,20 @@
 #include "fidelity.hpp"
 
-#include <embree3/rtcore.h>
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
+#include "raycast.hpp"
 #include "textures.hpp"
 
 namespace ew::bake {
 
 namespace {
-struct Scene {
-  RTCDevice device;
-  RTCScene scene;
-  explicit Scene(const MeshData& m) {
-    device = rtcNewDevice("threads=1");
-    if (!device) throw std::runtime_error("Embree: no device");
-    scene = rtcNewScene(device);
-    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, m.vertices.size()));
-    for (size_t i = 0; i < m.vertices.size(); ++i)
-      for (int k = 0; k < 3; ++k) v[i * 3 + static_cast<size_t>(k)] = m.vertices[i].position[k];
-    auto* idx = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, m.indices.size() / 3));
-    std::copy(m.indices.begin(), m.indices.end(), idx);
-    rtcCommitGeometry(g);
-    rtcAttachGeometry(scene, g);
-    rtcReleaseGeometry(g);
-    rtcCommitScene(scene);
-  }
-  ~Scene() {
-    rtcReleaseScene(scene);
-    rtcReleaseDevice(device);
-  }
-  Scene(const Scene&) = delete;
-  Scene& operator=(const Scene&) = delete;
-  // Hit triangle and barycentrics of vertices 1 and 2, or false.
-  bool cast(glm::vec3 o, glm::vec3 d, uint32_t& tri, float& u, float& v) const {
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    RTCRayHit rh{};
-    rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
-    rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
-    rh.ray.tnear = 0.0f;
-    rh.ray.tfar = 1e30f;
-    rh.ray.mask = 0xffffffffu;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(scene, &ctx, &rh);
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-    tri = rh.hit.primID, u = rh.hit.u, v = rh.hit.v;
-    return true;
-  }
-};
-
 double angleDegrees(glm::vec3 a, glm::vec3 b) { return glm::degrees(std::acos(std::clamp(glm::dot(a, b), -1.0f, 1.0f))); }
 }  // namespace
 
 Fidelity measureFidelity(const MeshData& detailed, const MeshData& reduced, const DdsImage& normalMap, int size) {
-  const Scene hi(detailed), lo(reduced);
+  const RayScene hi(detailed), lo(reduced);
   const std::vector<uint8_t> map = decompressLevel(normalMap, 0);
   const int mw = normalMap.width, mh = normalMap.height;
   const auto sample = [&](glm::vec2 uv) {  // bilinear, clamped, of the decoded normals
@@ -92,9 +49,10 @@ Fidelity measureFidelity(const MeshData& detailed, const MeshData& reduced, cons
     for (int x = 0; x < size; ++x) {
       const glm::vec2 ndc((x + 0.5f) / size * 2 - 1, 1 - (y + 0.5f) / size * 2);
       const glm::vec3 dir = glm::normalize(fwd + right * (ndc.x * tanHalf) + up * (ndc.y * tanHalf));
-      uint32_t th = 0, tl = 0;
-      float uh = 0, vh = 0, ul = 0, vl = 0;
-      const bool hitHi = hi.cast(eye, dir, th, uh, vh), hitLo = lo.cast(eye, dir, tl, ul, vl);
+      RayHit h, l;
+      const bool hitHi = hi.cast(eye, dir, 1e30f, h), hitLo = lo.cast(eye, dir, 1e30f, l);
+      const uint32_t th = h.triangle, tl = l.triangle;
+      const float uh = h.u, vh = h.v, ul = l.u, vl = l.v;
       glm::vec3 nHi(0), nMap(0), nLow(0);
       if (hitHi) {
         const Vertex *v = &detailed.vertices[0];
