@@ -61,12 +61,6 @@ TexId RenderGraph::find(std::string_view name) const {
   return {};
 }
 
-std::vector<std::string> RenderGraph::names() const {
-  std::vector<std::string> out;
-  for (const auto& e : entries_) out.push_back(e.name);
-  return out;
-}
-
 GLuint RenderGraph::framebuffer(std::string_view label, std::initializer_list<TexId> colors, TexId depth) {
   std::string key(label);
   for (TexId c : colors) key += "|" + entries_.at(c.index).name;

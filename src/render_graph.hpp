@@ -47,7 +47,6 @@ public:
   glm::ivec2 size(TexId id) const { return {entries_.at(id.index).width, entries_.at(id.index).height}; }
   const std::string& name(TexId id) const { return entries_.at(id.index).name; }
   GLenum format(TexId id) const { return entries_.at(id.index).desc.format; }
-  std::vector<std::string> names() const;
 
   // A complete framebuffer with these attachments (colour in MRT order); cached until one of
   // them is reallocated.

@@ -145,6 +145,7 @@ int bakeModel(const std::filesystem::path& manifest, const std::filesystem::path
       {"reducedTriangles", low.mesh.indices.size() / 3},
       {"reductionError", r.relativeError},
       {"charts", atlas.charts},
+      {"chartsGrown", atlas.grownCharts},
       {"atlasUtilisation", check.utilisation},
       {"atlasOverlappingTexels", check.overlappingTexels},
       {"atlasGutterViolations", check.gutterViolations},

@@ -119,18 +119,13 @@ DetailedMesh meshSculpt(const Sculpt& s, int threads) {
   DetailedMesh result;
   std::unordered_map<uint64_t, uint32_t> vertexOf;
   for (const BlockOut& o : out) {
-    if (!o.meshed) {
-      ++result.blocksSkipped;
-      continue;
-    }
-    ++result.blocksMeshed;
+    if (!o.meshed) continue;
     for (const CellVertex& v : o.vertices) {
       vertexOf.emplace(v.cell, static_cast<uint32_t>(result.mesh.vertices.size()));
       result.mesh.vertices.push_back({v.position, v.normal, glm::vec4(0), glm::vec2(0)});
       result.materials.push_back(v.material);
     }
   }
-  result.cellsVisited = result.blocksMeshed * B * B * B;
   const auto decode = [&](uint64_t key) {
     return glm::ivec3(static_cast<int>(key % static_cast<uint64_t>(cells.x)),
                       static_cast<int>((key / static_cast<uint64_t>(cells.x)) % static_cast<uint64_t>(cells.y)),

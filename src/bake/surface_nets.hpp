@@ -16,7 +16,6 @@ namespace ew::bake {
 struct DetailedMesh {
   MeshData mesh;               // normals from the SDF gradient; no uv yet
   std::vector<int> materials;  // per vertex
-  size_t cellsVisited = 0, blocksMeshed = 0, blocksSkipped = 0;
 };
 
 DetailedMesh meshSculpt(const Sculpt& sculpt, int threads);
