@@ -62,7 +62,7 @@ struct Writer {
     return static_cast<int>(model.textures.size() - 1);
   }
 
-  int mesh(const std::string& name, const MeshData& m, int material) {
+  tinygltf::Primitive primitive(const MeshData& m, int material) {
     const int vv = view(m.vertices.data(), m.vertices.size() * sizeof(Vertex), TINYGLTF_TARGET_ARRAY_BUFFER);
     const int iv = view(m.indices.data(), m.indices.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
     tinygltf::Primitive p;
@@ -78,9 +78,13 @@ struct Writer {
     p.attributes["TANGENT"] = accessor(vv, offsetof(Vertex, tangent), m.vertices.size(), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4);
     p.attributes["TEXCOORD_0"] = accessor(vv, offsetof(Vertex, uv), m.vertices.size(), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2);
     p.indices = accessor(iv, 0, m.indices.size(), TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR);
+    return p;
+  }
+
+  int mesh(const std::string& name, std::vector<tinygltf::Primitive> primitives) {
     tinygltf::Mesh mesh;
     mesh.name = name;
-    mesh.primitives.push_back(p);
+    mesh.primitives = std::move(primitives);
     model.meshes.push_back(mesh);
     return static_cast<int>(model.meshes.size() - 1);
   }
@@ -120,8 +124,7 @@ void writeSceneGltf(const std::filesystem::path& layoutPath, const std::filesyst
   const glm::vec3 lo = vec3Of(room.at("min"), where + ".room.min"), hi = vec3Of(room.at("max"), where + ".room.max");
   {
     const MeshData box = makeBox((hi - lo) * 0.5f, true);  // faces: +x, -x, +y (ceiling), -y (floor), +z, -z
-    tinygltf::Mesh mesh;
-    mesh.name = "room";
+    std::vector<tinygltf::Primitive> primitives;
     for (const char* part : {"floor", "walls", "ceiling"}) {
       const std::filesystem::path recipe = layoutPath.parent_path() / room.at(part).get<std::string>();
       std::ifstream rf(recipe);
@@ -154,14 +157,11 @@ void writeSceneGltf(const std::filesystem::path& layoutPath, const std::filesyst
           {"heightTexture", tinygltf::Value(w.texture(name + "_height.dds"))},
           {"parallaxDepth", tinygltf::Value(r.value("depth", 0.0) / period.x)}});  // in uv units
       w.model.materials.push_back(mat);
-      const int primitiveMesh = w.mesh(name, piece, static_cast<int>(w.model.materials.size() - 1));
-      mesh.primitives.push_back(w.model.meshes[static_cast<size_t>(primitiveMesh)].primitives[0]);
-      w.model.meshes.pop_back();
+      primitives.push_back(w.primitive(piece, static_cast<int>(w.model.materials.size() - 1)));
     }
-    w.model.meshes.push_back(mesh);
     tinygltf::Node node;
     node.name = "room";
-    node.mesh = static_cast<int>(w.model.meshes.size() - 1);
+    node.mesh = w.mesh("room", std::move(primitives));
     w.model.nodes.push_back(node);
     scene.nodes.push_back(0);
   }
@@ -182,7 +182,7 @@ void writeSceneGltf(const std::filesystem::path& layoutPath, const std::filesyst
     // glTF has no slot for a Blinn-Phong specular map; the renderer finds it here.
     mat.extras = tinygltf::Value(tinygltf::Value::Object{{"specularTexture", tinygltf::Value(w.texture(name + "_specular.dds"))}});
     w.model.materials.push_back(mat);
-    const int mesh = w.mesh(name, f.mesh, static_cast<int>(w.model.materials.size() - 1));
+    const int mesh = w.mesh(name, {w.primitive(f.mesh, static_cast<int>(w.model.materials.size() - 1))});
     meshOf[name] = mesh;
     return mesh;
   };
