@@ -82,6 +82,7 @@ add_library(edelweiss_bake_lib STATIC
   src/bake/fidelity.cpp
   src/bake/scene_gltf.cpp
   src/bake/materials.cpp
+  src/bake/json_file.cpp
 )
 target_include_directories(edelweiss_bake_lib PUBLIC src/bake)
 target_compile_options(edelweiss_bake_lib PRIVATE -Wall -Wextra -Wpedantic)

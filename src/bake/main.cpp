@@ -11,12 +11,12 @@
 
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <thread>
 
 #include "atlas.hpp"
 #include "bake_maps.hpp"
 #include "fidelity.hpp"
+#include "json_file.hpp"
 #include "materials.hpp"
 #include "file_io.hpp"
 #include "image_io.hpp"
@@ -63,14 +63,7 @@ Detailed loadScan(const std::filesystem::path& path, const nlohmann::json& m) {
 int bakeModel(const std::filesystem::path& manifest, const std::filesystem::path& outDir, const std::filesystem::path& cache,
               int threads) {
   const auto t0 = Clock::now();
-  std::ifstream in(manifest);
-  if (!in) throw std::runtime_error(manifest.string() + ": cannot open");
-  nlohmann::json m;
-  try {
-    m = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(manifest.string() + ": not valid JSON (" + e.what() + ")");
-  }
+  const nlohmann::json m = ew::bake::readJson(manifest);
   const std::string name = m.value("name", manifest.stem().string());
   const size_t triangles = m.value("triangles", 50000u);
   const int texture = m.value("texture", 2048);

@@ -1,9 +1,10 @@
 #include "materials.hpp"
 
+#include "json_file.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <fstream>
 #include <stdexcept>
 
 namespace ew::bake {
@@ -30,21 +31,13 @@ float fbm(glm::vec2 uv, int cells, int salt) {
          0.15f * periodicNoise(uv, cells * 4, salt + 2);
 }
 
-glm::vec3 vec3Of(const nlohmann::json& j, const char* key, const std::string& where) {
-  const auto v = j.at(key);
-  if (!v.is_array() || v.size() != 3) throw std::runtime_error(where + "." + key + ": expected [r, g, b]");
-  return {v[0].get<float>(), v[1].get<float>(), v[2].get<float>()};
-}
 }  // namespace
 
 SurfaceMaps makeSurface(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path.string() + ": cannot open");
-  nlohmann::json j;
+  const nlohmann::json j = readJson(path);
   SurfaceMaps m;
   const std::string where = path.string();
   try {
-    j = nlohmann::json::parse(in);
     m.name = j.at("name").get<std::string>();
     m.size = j.at("texture").get<int>();
     m.period = {j.at("period")[0].get<float>(), j.at("period")[1].get<float>()};
@@ -58,7 +51,8 @@ SurfaceMaps makeSurface(const std::filesystem::path& path) {
   const float rowOffset = j.value("rowOffset", 0.0f), mortar = j.value("mortar", 0.0f), bevel = j.value("bevel", 0.0f);
   const float variation = j.value("colourVariation", 0.0f), roughness = j.value("roughness", 0.3f);
   const int cells = std::max(1, j.value("noiseCells", 16));
-  const glm::vec3 colour = vec3Of(j, "colour", where), mortarColour = vec3Of(j, "mortarColour", where);
+  const glm::vec3 colour = vec3Of(j.value("colour", nlohmann::json()), where + ".colour");
+  const glm::vec3 mortarColour = vec3Of(j.value("mortarColour", nlohmann::json()), where + ".mortarColour");
   const float spec = j.value("specular", 0.2f), mortarSpec = j.value("mortarSpecular", 0.05f);
 
   const size_t n = static_cast<size_t>(m.size) * static_cast<size_t>(m.size);

@@ -6,21 +6,16 @@
 #include <nlohmann/json.hpp>
 
 #include <cstring>
-#include <fstream>
 #include <map>
 #include <stdexcept>
 
+#include "json_file.hpp"
 #include "mesh_format.hpp"
 
 namespace ew::bake {
 
 namespace {
 using nlohmann::json;
-
-glm::vec3 vec3Of(const json& j, const std::string& where) {
-  if (!j.is_array() || j.size() != 3) throw std::runtime_error(where + ": expected [x, y, z]");
-  return {j[0].get<float>(), j[1].get<float>(), j[2].get<float>()};
-}
 
 struct Writer {
   tinygltf::Model model;
@@ -100,14 +95,7 @@ void tidy(MeshData& m) {
 }  // namespace
 
 void writeSceneGltf(const std::filesystem::path& layoutPath, const std::filesystem::path& models, const std::filesystem::path& out) {
-  std::ifstream in(layoutPath);
-  if (!in) throw std::runtime_error(layoutPath.string() + ": cannot open");
-  json layout;
-  try {
-    layout = json::parse(in);
-  } catch (const json::exception& e) {
-    throw std::runtime_error(layoutPath.string() + ": not valid JSON (" + e.what() + ")");
-  }
+  const json layout = readJson(layoutPath);
   const std::string where = layoutPath.string();
   Writer w;
   w.model.asset.version = "2.0";
@@ -127,10 +115,8 @@ void writeSceneGltf(const std::filesystem::path& layoutPath, const std::filesyst
     std::vector<tinygltf::Primitive> primitives;
     for (const char* part : {"floor", "walls", "ceiling"}) {
       const std::filesystem::path recipe = layoutPath.parent_path() / room.at(part).get<std::string>();
-      std::ifstream rf(recipe);
-      if (!rf) throw std::runtime_error(recipe.string() + ": cannot open");
-      const json r = json::parse(rf, nullptr, false);
-      if (r.is_discarded() || !r.contains("period") || !r.contains("name")) throw std::runtime_error(recipe.string() + ": needs name and period");
+      const json r = readJson(recipe);
+      if (!r.contains("period") || !r.contains("name")) throw std::runtime_error(recipe.string() + ": needs name and period");
       const std::string name = r["name"].get<std::string>();
       const glm::vec2 period(r["period"][0].get<float>(), r["period"][1].get<float>());
       const std::vector<int> faces = std::string(part) == "floor" ? std::vector<int>{3}

@@ -1,12 +1,12 @@
 #include "sculpt.hpp"
 
+#include "json_file.hpp"
+
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 namespace ew::bake {
@@ -144,12 +144,6 @@ float detailOffset(const Detail& d, glm::vec3 p) {
   return 0.0f;
 }
 
-glm::vec3 vec3Of(const json& j, const std::string& where) {
-  if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() || !j[2].is_number())
-    throw std::runtime_error(where + ": expected [x, y, z]");
-  return {j[0].get<float>(), j[1].get<float>(), j[2].get<float>()};
-}
-
 float numberOf(const json& j, const char* key, float fallback, const std::string& where) {
   if (!j.contains(key)) return fallback;
   if (!j[key].is_number()) throw std::runtime_error(where + "." + key + ": expected a number");
@@ -185,13 +179,9 @@ void computeBound(Part& p) {
 }
 }  // namespace
 
-Sculpt parseSculpt(const std::string& text, const std::string& name) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {
-    throw std::runtime_error(name + ": not valid JSON (" + e.what() + ")");
-  }
+Sculpt parseSculpt(const std::string& text, const std::string& name) { return parseSculpt(parseJson(text, name), name); }
+
+Sculpt parseSculpt(const nlohmann::json& j, const std::string& name) {
   Sculpt s;
   if (!j.is_object()) throw std::runtime_error(name + ": expected an object");
   s.name = j.value("name", std::filesystem::path(name).stem().string());
@@ -313,13 +303,7 @@ Sculpt parseSculpt(const std::string& text, const std::string& name) {
   return s;
 }
 
-Sculpt loadSculpt(const std::filesystem::path& path) {
-  std::ifstream f(path);
-  if (!f) throw std::runtime_error(path.string() + ": cannot open");
-  std::ostringstream text;
-  text << f.rdbuf();
-  return parseSculpt(text.str(), path.string());
-}
+Sculpt loadSculpt(const std::filesystem::path& path) { return parseSculpt(readJson(path), path.string()); }
 
 void partsNear(const Sculpt& s, glm::vec3 p, float radius, std::vector<int>& out) {
   out.clear();

@@ -6,6 +6,7 @@
 // +Y up, facing +Z, symmetric in X, standing on y = 0.
 #pragma once
 #include <glm/glm.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include <filesystem>
 #include <string>
@@ -66,6 +67,7 @@ struct Sculpt {
 // Reads a recipe; throws std::runtime_error naming the file and the offending field.
 Sculpt loadSculpt(const std::filesystem::path& path);
 Sculpt parseSculpt(const std::string& json, const std::string& name);
+Sculpt parseSculpt(const nlohmann::json& json, const std::string& name);
 
 struct Sample {
   float distance;
