@@ -10,7 +10,10 @@ BloomPass::BloomPass()
     : bright_(buildProgram("Bloom.BrightProgram",
                            {{GL_VERTEX_SHADER, "common/fullscreen.vert"}, {GL_FRAGMENT_SHADER, "bloom/bright.frag"}})),
       blur_(buildProgram("Bloom.BlurProgram",
-                         {{GL_VERTEX_SHADER, "common/fullscreen.vert"}, {GL_FRAGMENT_SHADER, "bloom/blur.frag"}})) {}
+                         {{GL_VERTEX_SHADER, "common/fullscreen.vert"}, {GL_FRAGMENT_SHADER, "bloom/blur.frag"}})),
+      uThreshold_(glGetUniformLocation(bright_.id(), "u_threshold")),
+      uWeights_(glGetUniformLocation(blur_.id(), "u_weights")),
+      uDirection_(glGetUniformLocation(blur_.id(), "u_direction")) {}
 
 BloomOut BloomPass::add(RenderGraph& graph, TexId hdr) {
   auto scope = graph.pass("Bloom");
@@ -24,21 +27,20 @@ BloomOut BloomPass::add(RenderGraph& graph, TexId hdr) {
   glDisable(GL_BLEND);
 
   glBindFramebuffer(GL_FRAMEBUFFER, graph.framebuffer("Bloom.BrightFB", {out.bright}));
-  glProgramUniform1f(bright_.id(), glGetUniformLocation(bright_.id(), "u_threshold"), settings.threshold);
+  glProgramUniform1f(bright_.id(), uThreshold_, settings.threshold);
   glBindTextureUnit(TEX_SOURCE, graph.glName(hdr));
   glUseProgram(bright_.id());
   triangle_.draw();
 
   const auto w = gaussianWeights5(settings.sigma);
   const GLuint b = blur_.id();
-  glProgramUniform1fv(b, glGetUniformLocation(b, "u_weights"), 3, w.data());
-  const GLint direction = glGetUniformLocation(b, "u_direction");
+  glProgramUniform1fv(b, uWeights_, 3, w.data());
   glUseProgram(b);
   const struct { TexId from, to; int dx, dy; const char* fb; } steps[] = {
       {out.bright, out.blurH, 1, 0, "Bloom.BlurHFB"}, {out.blurH, out.blurV, 0, 1, "Bloom.BlurVFB"}};
   for (const auto& s : steps) {
     glBindFramebuffer(GL_FRAMEBUFFER, graph.framebuffer(s.fb, {s.to}));
-    glProgramUniform2i(b, direction, s.dx, s.dy);
+    glProgramUniform2i(b, uDirection_, s.dx, s.dy);
     glBindTextureUnit(TEX_SOURCE, graph.glName(s.from));
     triangle_.draw();
   }

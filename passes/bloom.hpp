@@ -25,6 +25,7 @@ public:
 
 private:
   gl::Program bright_, blur_;
+  GLint uThreshold_, uWeights_, uDirection_;
   FullscreenTriangle triangle_{"Bloom.Triangle"};
 };
 

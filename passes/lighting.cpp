@@ -11,6 +11,7 @@ LightingPass::LightingPass()
     : program_(buildProgram("Lighting.Program", {{GL_VERTEX_SHADER, "common/fullscreen.vert"},
                                                  {GL_FRAGMENT_SHADER, "lighting/lighting.frag"}})),
       shadowSampler_(gl::createSampler("Lighting.ShadowSampler")) {
+  for (size_t i = 0; i < std::size(kUniforms); ++i) uniforms_[i] = glGetUniformLocation(program_.id(), kUniforms[i]);
   const GLuint s = shadowSampler_.id();
   glSamplerParameteri(s, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
   glSamplerParameteri(s, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
@@ -38,17 +39,17 @@ TexId LightingPass::add(RenderGraph& graph, const GBufferOut& g, TexId shadow, c
   glBindSampler(TEX_SHADOW_DEPTH, shadowSampler_.id());
 
   const GLuint p = program_.id();
-  const auto loc = [p](const char* name) { return glGetUniformLocation(p, name); };
-  glProgramUniformMatrix4fv(p, loc("u_invViewProj"), 1, GL_FALSE, glm::value_ptr(frame.invViewProj));
-  glProgramUniform3fv(p, loc("u_cameraPos"), 1, glm::value_ptr(frame.cameraPos));
-  glProgramUniform3fv(p, loc("u_light.position"), 1, glm::value_ptr(frame.light.position));
-  glProgramUniform3fv(p, loc("u_light.color"), 1, glm::value_ptr(frame.light.color));
-  glProgramUniform1f(p, loc("u_light.intensity"), frame.light.intensity);
-  glProgramUniform3fv(p, loc("u_light.attenuation"), 1, glm::value_ptr(frame.light.attenuation));
-  glProgramUniform3fv(p, loc("u_ambient"), 1, glm::value_ptr(frame.ambient));
-  glProgramUniformMatrix4fv(p, loc("u_lightViewProj"), 1, GL_FALSE, glm::value_ptr(frame.lightView.viewProj));
-  glProgramUniform1f(p, loc("u_shadowBias"), settings.shadowBias);
-  glProgramUniform1f(p, loc("u_normalOffset"), settings.normalOffset);
+  const GLint* u = uniforms_;
+  glProgramUniformMatrix4fv(p, u[0], 1, GL_FALSE, glm::value_ptr(frame.invViewProj));
+  glProgramUniform3fv(p, u[1], 1, glm::value_ptr(frame.cameraPos));
+  glProgramUniform3fv(p, u[2], 1, glm::value_ptr(frame.light.position));
+  glProgramUniform3fv(p, u[3], 1, glm::value_ptr(frame.light.color));
+  glProgramUniform1f(p, u[4], frame.light.intensity);
+  glProgramUniform3fv(p, u[5], 1, glm::value_ptr(frame.light.attenuation));
+  glProgramUniform3fv(p, u[6], 1, glm::value_ptr(frame.ambient));
+  glProgramUniformMatrix4fv(p, u[7], 1, GL_FALSE, glm::value_ptr(frame.lightView.viewProj));
+  glProgramUniform1f(p, u[8], settings.shadowBias);
+  glProgramUniform1f(p, u[9], settings.normalOffset);
   glUseProgram(p);
   triangle_.draw();
   glBindSampler(TEX_SHADOW_DEPTH, 0);

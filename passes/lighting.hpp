@@ -3,6 +3,8 @@
 // free to exceed 1 so bloom has something to find. Blinn-Phong with ambient and distance
 // attenuation; the shadow term is 3x3 PCF and scales only the direct light.
 #pragma once
+#include <iterator>
+
 #include "gbuffer.hpp"
 #include "fullscreen.hpp"
 
@@ -22,6 +24,11 @@ public:
 
 private:
   gl::Program program_;
+  // Looked up once: by name, in the order add() sets them.
+  static constexpr const char* kUniforms[] = {"u_invViewProj", "u_cameraPos",   "u_light.position", "u_light.color",
+                                              "u_light.intensity", "u_light.attenuation", "u_ambient", "u_lightViewProj",
+                                              "u_shadowBias", "u_normalOffset"};
+  GLint uniforms_[std::size(kUniforms)];
   gl::Sampler shadowSampler_;
   FullscreenTriangle triangle_{"Lighting.Triangle"};
 };

@@ -11,6 +11,7 @@ namespace ew {
 OverlayPass::OverlayPass()
     : program_(buildProgram("Overlay.Program",
                             {{GL_VERTEX_SHADER, "overlay/overlay.vert"}, {GL_FRAGMENT_SHADER, "overlay/overlay.frag"}})),
+      uProjection_(glGetUniformLocation(program_.id(), "u_projection")),
       vao_(gl::createVertexArray("Overlay.VAO")),
       vertices_(gl::createBuffer("Overlay.Vertices")),
       indices_(gl::createBuffer("Overlay.Indices")) {
@@ -61,7 +62,7 @@ void OverlayPass::add(RenderGraph& graph, TexId target, const ImDrawData* draw) 
   const ImVec2 origin = draw->DisplayPos, extent = draw->DisplaySize, scale = draw->FramebufferScale;
   const glm::mat4 projection = glm::ortho(origin.x, origin.x + extent.x, origin.y + extent.y, origin.y);
   const GLuint p = program_.id();
-  glProgramUniformMatrix4fv(p, glGetUniformLocation(p, "u_projection"), 1, GL_FALSE, glm::value_ptr(projection));
+  glProgramUniformMatrix4fv(p, uProjection_, 1, GL_FALSE, glm::value_ptr(projection));
   glUseProgram(p);
   glBindVertexArray(vao_.id());
 

@@ -18,6 +18,7 @@ public:
 private:
   void ensureFont();
   gl::Program program_;
+  GLint uProjection_;
   gl::VertexArray vao_;
   gl::Buffer vertices_, indices_;
   gl::Texture font_;

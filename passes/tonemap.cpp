@@ -7,7 +7,10 @@ namespace ew {
 
 TonemapPass::TonemapPass()
     : program_(buildProgram("Tonemap.Program", {{GL_VERTEX_SHADER, "common/fullscreen.vert"},
-                                                {GL_FRAGMENT_SHADER, "tonemap/tonemap.frag"}})) {}
+                                                {GL_FRAGMENT_SHADER, "tonemap/tonemap.frag"}})),
+      uExposure_(glGetUniformLocation(program_.id(), "u_exposure")),
+      uBloomStrength_(glGetUniformLocation(program_.id(), "u_bloomStrength")),
+      uOperator_(glGetUniformLocation(program_.id(), "u_operator")) {}
 
 TexId TonemapPass::add(RenderGraph& graph, TexId hdr, TexId bloom) {
   auto scope = graph.pass("Tonemap");
@@ -18,9 +21,9 @@ TexId TonemapPass::add(RenderGraph& graph, TexId hdr, TexId bloom) {
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_BLEND);
   const GLuint p = program_.id();
-  glProgramUniform1f(p, glGetUniformLocation(p, "u_exposure"), settings.exposure);
-  glProgramUniform1f(p, glGetUniformLocation(p, "u_bloomStrength"), settings.bloomStrength);
-  glProgramUniform1i(p, glGetUniformLocation(p, "u_operator"), static_cast<int>(settings.op));
+  glProgramUniform1f(p, uExposure_, settings.exposure);
+  glProgramUniform1f(p, uBloomStrength_, settings.bloomStrength);
+  glProgramUniform1i(p, uOperator_, static_cast<int>(settings.op));
   glBindTextureUnit(TEX_SOURCE, graph.glName(hdr));
   glBindTextureUnit(TEX_BLOOM, graph.glName(bloom));
   glUseProgram(p);

@@ -22,6 +22,7 @@ public:
 
 private:
   gl::Program program_;
+  GLint uExposure_, uBloomStrength_, uOperator_;
   FullscreenTriangle triangle_{"Tonemap.Triangle"};
 };
 
