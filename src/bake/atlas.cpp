@@ -125,6 +125,21 @@ std::vector<uint32_t> folded(const MeshData& m, const Chart& c, float scale) {
   return out;
 }
 
+// Takes `out` (a sorted subset of the chart's triangles) out of the chart, each into a chart of
+// its own appended to `into`.
+void eject(const MeshData& m, Chart& c, const std::vector<uint32_t>& out, std::vector<Chart>& into) {
+  if (out.empty()) return;
+  std::vector<uint32_t> keep;
+  std::set_difference(c.triangles.begin(), c.triangles.end(), out.begin(), out.end(), std::back_inserter(keep));
+  c.triangles = std::move(keep);
+  for (uint32_t t : out) {
+    Chart single;
+    single.triangles = {t};
+    project(m, single);
+    into.push_back(std::move(single));
+  }
+}
+
 // Skyline packing (largest first): each chart goes where its bottom edge can sit lowest on
 // the outline of what is packed, upright or turned; returns the height used (or more than
 // `size` when a chart is wider than the square).
@@ -216,7 +231,7 @@ Atlas buildAtlas(const MeshData& m, int size, int gutter) {
     grown.push_back(std::move(c));
   }
 
-  // Pack, test every chart where it landed, split the ones that fold, and pack again.
+  // Pack, test every chart where it landed, take out the triangles that fold, and pack again.
   const int grownCharts = static_cast<int>(grown.size());
   std::vector<Chart> charts = std::move(grown);
   float scale = 0.0f;
@@ -225,18 +240,10 @@ Atlas buildAtlas(const MeshData& m, int size, int gutter) {
     std::vector<Chart> next;
     for (Chart& c : charts) {
       project(m, c);
-      const std::vector<uint32_t> out = c.triangles.size() > 1 ? flipped(m, c) : std::vector<uint32_t>{};
-      if (!out.empty()) {
-        std::vector<uint32_t> keep;
-        std::set_difference(c.triangles.begin(), c.triangles.end(), out.begin(), out.end(), std::back_inserter(keep));
-        c.triangles = std::move(keep);
-        project(m, c);
-        for (uint32_t t : out) {
-          Chart single;
-          single.triangles = {t};
-          project(m, single);
-          next.push_back(std::move(single));
-        }
+      if (c.triangles.size() > 1) {
+        const std::vector<uint32_t> out = flipped(m, c);
+        eject(m, c, out, next);
+        if (!out.empty()) project(m, c);
       }
       // A chart of degenerate (zero-area) triangles loses them all: nothing is left to place.
       if (!c.triangles.empty()) next.push_back(std::move(c));
@@ -246,7 +253,7 @@ Atlas buildAtlas(const MeshData& m, int size, int gutter) {
     std::iota(order.begin(), order.end(), 0);
     const auto longest = [&](size_t k) { return std::max(charts[k].hi.x - charts[k].lo.x, charts[k].hi.y - charts[k].lo.y); };
     std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return longest(a) > longest(b); });
-    // The largest density at which the shelves fit, by bisection.
+    // The largest density at which the packing fits, by bisection.
     float lo = 0.0f, hi = std::sqrt(static_cast<float>(size) * static_cast<float>(size) / std::max(totalArea, 1e-12f));
     for (int i = 0; i < 20; ++i) {
       const float mid = 0.5f * (lo + hi);
@@ -258,24 +265,22 @@ Atlas buildAtlas(const MeshData& m, int size, int gutter) {
     size_t moved = 0;
     std::vector<Chart> placed;
     for (Chart& c : charts) {
-      const std::vector<uint32_t> out = c.triangles.size() > 1 ? folded(m, c, scale) : std::vector<uint32_t>{};
-      moved += out.size();
-      std::vector<uint32_t> keep;
-      std::set_difference(c.triangles.begin(), c.triangles.end(), out.begin(), out.end(), std::back_inserter(keep));
-      c.triangles = std::move(keep);
-      for (uint32_t t : out) placed.push_back(Chart{{t}});
+      if (c.triangles.size() > 1) {
+        const std::vector<uint32_t> out = folded(m, c, scale);
+        moved += out.size();
+        eject(m, c, out, placed);
+      }
       placed.push_back(std::move(c));
     }
     charts = std::move(placed);
     if (moved == 0) break;
   }
   // The last pack placed the charts as they are now.
-  const float lo = scale;
 
   Atlas out;
   out.charts = static_cast<int>(charts.size());
   out.grownCharts = grownCharts;
-  out.texelsPerMetre = lo;
+  out.texelsPerMetre = scale;
   out.chartOfTriangle.assign(triangles, 0);
   // One vertex per (chart, original vertex); triangles keep their order.
   std::vector<std::map<uint32_t, uint32_t>> lookup(charts.size());
@@ -290,7 +295,7 @@ Atlas buildAtlas(const MeshData& m, int size, int gutter) {
         auto [it, fresh] = local.try_emplace(v, static_cast<uint32_t>(out.mesh.vertices.size()));
         if (fresh) {
           Vertex vx = m.vertices[v];
-          vx.uv = uvOf(charts[ci], vx.position, lo) / static_cast<float>(size);
+          vx.uv = uvOf(charts[ci], vx.position, scale) / static_cast<float>(size);
           out.mesh.vertices.push_back(vx);
         }
       }
