@@ -4,6 +4,13 @@
 
 namespace ew::gl {
 
+Query Profiler::takeQuery() {
+  if (freeQueries_.empty()) return createQuery(GL_TIMESTAMP, "Profiler.Timestamp");
+  Query q = std::move(freeQueries_.back());
+  freeQueries_.pop_back();
+  return q;
+}
+
 void Profiler::begin(const std::string& pass) {
   current_ = pass;
   if (mode_ == Mode::CpuSync) {
@@ -11,9 +18,7 @@ void Profiler::begin(const std::string& pass) {
     cpuStart_ = std::chrono::steady_clock::now();
     return;
   }
-  if (freeQueries_.empty()) freeQueries_.push_back(createQuery(GL_TIMESTAMP, "Profiler.Timestamp"));
-  queryStart_ = std::move(freeQueries_.back());
-  freeQueries_.pop_back();
+  queryStart_ = takeQuery();
   glQueryCounter(queryStart_.id(), GL_TIMESTAMP);
 }
 
@@ -24,9 +29,7 @@ void Profiler::end() {
     record(current_, ms.count());
     return;
   }
-  if (freeQueries_.empty()) freeQueries_.push_back(createQuery(GL_TIMESTAMP, "Profiler.Timestamp"));
-  Query stop = std::move(freeQueries_.back());
-  freeQueries_.pop_back();
+  Query stop = takeQuery();
   glQueryCounter(stop.id(), GL_TIMESTAMP);
   pending_.push_back({current_, std::move(queryStart_), std::move(stop)});
 }

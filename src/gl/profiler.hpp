@@ -39,6 +39,7 @@ private:
     Query start, stop;
   };
   void record(const std::string& pass, double ms);
+  Query takeQuery();  // from the pool of finished ones, or a new one
 
   Mode mode_;
   std::string current_;

@@ -229,3 +229,23 @@ TEST_F(Frame, ExrHoldsTheLinearHdrFrame) {
 
 }  // namespace
 }  // namespace ew
+
+namespace ew {
+namespace {
+
+// The timestamp-query path (used on GPUs) runs here too; llvmpipe's figures under-report, so
+// only completeness is checked: every pass collected, every frame counted, no negative time.
+TEST_F(Frame, TimestampQueriesCollectEveryPass) {
+  Renderer gpuTimed(gl::Profiler::Mode::GpuQuery);
+  for (int i = 0; i < 3; ++i) gpuTimed.render(scene, scene.camera, W, H, nullptr);
+  gpuTimed.graph.profiler().collect(true);
+  const auto& p = gpuTimed.graph.profiler();
+  EXPECT_EQ(p.passes(), (std::vector<std::string>{"Shadow", "GBuffer", "Lighting", "Bloom", "Tonemap"}));
+  for (const auto& pass : p.passes()) {
+    EXPECT_EQ(p.figure(pass).samples, 3) << pass;
+    EXPECT_GE(p.figure(pass).lastMs, 0.0) << pass;
+  }
+}
+
+}  // namespace
+}  // namespace ew
