@@ -23,12 +23,13 @@ TexId ShadowPass::add(RenderGraph& graph, const LightView& light, std::span<cons
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDepthMask(GL_TRUE);
-  glDisable(GL_CULL_FACE);  // the room is seen from inside, objects from outside: both sides cast
+  glDisable(GL_CULL_FACE);  // both sides cast: a mesh need not be closed
   glEnable(GL_POLYGON_OFFSET_FILL);
   glPolygonOffset(settings.slopeScale, settings.units);
   glUseProgram(program_.id());
   glProgramUniformMatrix4fv(program_.id(), uLightViewProj_, 1, GL_FALSE, glm::value_ptr(light.viewProj));
   for (const DrawItem& item : items) {
+    if (!item.castsShadow) continue;
     glProgramUniformMatrix4fv(program_.id(), uModel_, 1, GL_FALSE, glm::value_ptr(item.model));
     item.mesh->draw();
   }

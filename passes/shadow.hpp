@@ -1,8 +1,9 @@
 // Shadow pass. Reads: the draw list and the light's view (fitShadowFrustum). Writes:
 // Shadow.Depth, a square DEPTH32F map (2048 by default) seen from the point light through one
-// perspective frustum looking down, which covers the whole floor of the closed room; a cube map
-// would cover the ceiling too, which nothing shadows. Slope-scaled polygon offset keeps lit
-// surfaces from shadowing themselves.
+// perspective frustum looking down, fitted to the shadow casters, so it holds every point they can
+// shadow; a cube map would add the ceiling and the walls above the light, which nothing shadows.
+// Only casters are drawn: the room's shell shadows nothing of itself. Slope-scaled polygon offset
+// keeps lit surfaces from shadowing themselves.
 #pragma once
 #include <span>
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "gl/gl.hpp"
+#include "shading.hpp"
 
 namespace ew {
 
@@ -19,11 +20,6 @@ struct Vertex {
   glm::vec2 uv;
 };
 static_assert(sizeof(Vertex) == 48, "the vertex layout is part of the binary mesh format");
-
-struct BoundingSphere {
-  glm::vec3 center{0.0f};
-  float radius = 0.0f;
-};
 
 struct MeshData {
   std::vector<Vertex> vertices;

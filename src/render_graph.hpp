@@ -22,6 +22,7 @@ struct TexId {
   friend bool operator==(TexId, TexId) = default;
 };
 
+// Half rounds up, so the last row and column of an odd-sized frame have a texel of their own.
 enum class SizeRule { Full, Half, Fixed };
 
 struct TexDesc {

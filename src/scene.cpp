@@ -2,22 +2,39 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <algorithm>
+
 namespace ew {
 
 glm::mat4 Camera::view() const { return glm::lookAt(position, target, glm::vec3(0, 1, 0)); }
 glm::mat4 Camera::proj(float aspect) const { return glm::perspective(fovY, aspect, nearZ, farZ); }
 
+BoundingSphere worldBounds(const DrawItem& item) {
+  const BoundingSphere& b = item.mesh->bounds();
+  const glm::mat3 m(item.model);
+  const float scale = std::max({glm::length(m[0]), glm::length(m[1]), glm::length(m[2])});
+  return {glm::vec3(item.model * glm::vec4(b.center, 1.0f)), b.radius * scale};
+}
+
+std::vector<BoundingSphere> Scene::shadowCasters() const {
+  std::vector<BoundingSphere> out;
+  for (const DrawItem& item : items)
+    if (item.castsShadow) out.push_back(worldBounds(item));
+  return out;
+}
+
+std::vector<MeshData> testSceneMeshes() {
+  return {makeBox({10.0f, 3.0f, 7.0f}, true), makeBox({0.5f, 0.5f, 0.5f}), makeSphere(0.5f, 48, 24)};
+}
+
 Scene makeTestScene() {
   Scene s;
   s.name = "test room";
   s.room = {{-10.0f, 0.0f, -7.0f}, {10.0f, 6.0f, 7.0f}};
-  const auto add = [&s](MeshData data, const char* name) {
-    s.meshes.push_back(std::make_unique<GpuMesh>(data, name));
-    return s.meshes.back().get();
-  };
-  const GpuMesh* room = add(makeBox({10.0f, 3.0f, 7.0f}, true), "Mesh.Room");
-  const GpuMesh* cube = add(makeBox({0.5f, 0.5f, 0.5f}), "Mesh.Cube");
-  const GpuMesh* sphere = add(makeSphere(0.5f, 48, 24), "Mesh.Sphere");
+  const std::vector<MeshData> cpu = testSceneMeshes();
+  const char* names[] = {"Mesh.Room", "Mesh.Cube", "Mesh.Sphere"};
+  for (size_t i = 0; i < cpu.size(); ++i) s.meshes.push_back(std::make_unique<GpuMesh>(cpu[i], names[i]));
+  const GpuMesh *room = s.meshes[0].get(), *cube = s.meshes[1].get(), *sphere = s.meshes[2].get();
 
   const Material stone{{0.62f, 0.58f, 0.52f}, 0.15f, 24.0f, 1.0f};
   const Material plaster{{0.55f, 0.55f, 0.58f}, 0.1f, 16.0f, 0.0f};
@@ -25,7 +42,7 @@ Scene makeTestScene() {
   const Material bronze{{0.55f, 0.33f, 0.18f}, 0.8f, 64.0f, 0.0f};
   const auto at = [](glm::vec3 p, glm::vec3 size) { return glm::scale(glm::translate(glm::mat4(1), p), size); };
 
-  s.items.push_back({room, at({0, 3, 0}, glm::vec3(1)), stone});
+  s.items.push_back({room, at({0, 3, 0}, glm::vec3(1)), stone, false});
   s.items.push_back({cube, at({0, 0.5f, 0}, glm::vec3(1)), plaster});        // plinth
   s.items.push_back({sphere, at({0, 1.5f, 0}, glm::vec3(1)), gold});         // on it
   s.items.push_back({cube, at({4, 0.6f, 3}, {0.8f, 1.2f, 0.8f}), plaster});  // blocks
@@ -52,7 +69,7 @@ FrameInputs makeFrameInputs(const Scene& scene, const Camera& camera, int width,
   f.invViewProj = glm::inverse(f.viewProj);
   f.light = scene.light;
   f.ambient = scene.ambient;
-  f.lightView = fitShadowFrustum(scene.light, scene.room);
+  f.lightView = fitShadowFrustum(scene.light, scene.shadowCasters(), scene.room);
   return f;
 }
 

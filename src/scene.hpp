@@ -23,7 +23,13 @@ struct DrawItem {
   const GpuMesh* mesh = nullptr;
   glm::mat4 model{1.0f};
   Material material;
+  // False for a closed room's own shell: seen from a light inside it, it shadows nothing of
+  // itself, so it is neither drawn into the shadow map nor counted in the shadow frustum's fit.
+  bool castsShadow = true;
 };
+
+// The mesh's bounding sphere placed by the item's model matrix (radius scaled by its largest axis).
+BoundingSphere worldBounds(const DrawItem& item);
 
 struct Camera {
   glm::vec3 position{0.0f, 1.7f, 5.0f};
@@ -42,7 +48,12 @@ struct Scene {
   glm::vec3 ambient{0.03f};
   Aabb room;
   Camera camera;
+  std::vector<BoundingSphere> shadowCasters() const;
 };
+
+// The test room's meshes on the CPU, in the order of Scene::meshes: the room (inward box), the unit
+// cube and the sphere of diameter 1. makeTestScene uploads these; tests ray-cast them.
+std::vector<MeshData> testSceneMeshes();
 
 // A closed 20 x 6 x 14 m room with a gold sphere on a block in the middle, blocks, spheres and a
 // pillar around it, and the light 1.5 m under the ceiling above the centre.

@@ -4,21 +4,48 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ew {
 
-LightView fitShadowFrustum(const PointLight& light, const Aabb& room) {
+LightView fitShadowFrustum(const PointLight& light, std::span<const BoundingSphere> casters, const Aabb& receivers) {
   const glm::vec3 p = light.position;
-  // The widest angle from straight down to any room corner below the light, per axis.
-  const float depth = p.y - room.min.y;
-  const float reach = std::max({p.x - room.min.x, room.max.x - p.x, p.z - room.min.z, room.max.z - p.z});
+  const float maxAngle = glm::radians(kMaxShadowHalfAngleDegrees);
+  // View space: x = world x, y = world -z, depth = height below the light.
+  const auto toView = [&](glm::vec3 w) { return glm::vec3(w.x - p.x, p.z - w.z, p.y - w.y); };
+  // Largest angle from the axis towards +x, -x, +y, -y (view) that the fit must reach.
+  float angle[4] = {-maxAngle, -maxAngle, -maxAngle, -maxAngle};
+  // The receivers hold the casters, so their lowest point is the deepest anything can be.
+  float nearest = std::numeric_limits<float>::max();
+  const float deepest = p.y - receivers.min.y;
+  const auto reach = [&](glm::vec3 v, float radius) {
+    const float along[4] = {v.x, -v.x, v.y, -v.y};
+    for (int side = 0; side < 4; ++side) {
+      // In the plane of the side's axis and the view axis: the sphere's centre at angle phi, and
+      // the tangent through the light radius / distance further out.
+      const float rho = std::sqrt(along[side] * along[side] + v.z * v.z);
+      const float spread = radius >= rho ? maxAngle : std::asin(radius / rho);
+      angle[side] = std::max(angle[side], std::min(std::atan2(along[side], v.z) + spread, maxAngle));
+    }
+    nearest = std::min(nearest, v.z - radius);
+  };
+  for (const BoundingSphere& s : casters) reach(toView(s.center), s.radius);
+  if (casters.empty())  // then the receivers below the light
+    for (int i = 0; i < 8; ++i) {
+      const glm::vec3 corner((i & 1 ? receivers.max : receivers.min).x, receivers.min.y,
+                             (i & 2 ? receivers.max : receivers.min).z);
+      reach(toView(corner), 0.0f);
+    }
   LightView v;
-  v.fovY = 2.0f * std::atan2(reach, depth);
-  v.nearZ = 0.05f;
-  // The far plane is a depth along the view axis, not a radius: the floor is the deepest thing.
-  v.farZ = 1.01f * depth;
+  v.right = std::tan(angle[0]);
+  v.left = -std::tan(angle[1]);
+  v.top = std::tan(angle[2]);
+  v.bottom = -std::tan(angle[3]);
+  // Depth precision is set by near / far: as far out as the nearest caster allows.
+  v.nearZ = std::clamp(nearest * 0.99f, 0.05f, deepest * 0.5f);
+  v.farZ = 1.01f * deepest;
   v.view = glm::lookAt(p, p - glm::vec3(0, 1, 0), glm::vec3(0, 0, -1));
-  v.proj = glm::perspective(v.fovY, 1.0f, v.nearZ, v.farZ);
+  v.proj = glm::frustum(v.left * v.nearZ, v.right * v.nearZ, v.bottom * v.nearZ, v.top * v.nearZ, v.nearZ, v.farZ);
   v.viewProj = v.proj * v.view;
   return v;
 }

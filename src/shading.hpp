@@ -6,6 +6,7 @@
 #include <glm/glm.hpp>
 
 #include <array>
+#include <span>
 #include <string_view>
 
 #include "common/bindings.h"
@@ -23,16 +24,30 @@ struct PointLight {
   glm::vec3 attenuation{1.0f, 0.0f, 0.0f};  // constant, linear, quadratic
 };
 
+struct BoundingSphere {
+  glm::vec3 center{0.0f};
+  float radius = 0.0f;
+};
+
 struct LightView {
   glm::mat4 view{1.0f}, proj{1.0f}, viewProj{1.0f};
-  float fovY = 0.0f;  // radians
+  // The frustum's sides as tangents of their angles from the axis (straight down), at unit depth:
+  // left (-x), right (+x), bottom (+z in the world), top (-z in the world).
+  float left = 0.0f, right = 0.0f, bottom = 0.0f, top = 0.0f;
   float nearZ = 0.0f, farZ = 0.0f;
 };
 
-// A square perspective frustum from the light looking straight down, just wide enough to hold
-// every point of the room below the light's height: the floor, and what stands on it.
-// The light must be inside the room.
-LightView fitShadowFrustum(const PointLight& light, const Aabb& room);
+// The widest a side of the shadow frustum may open, from straight down: parts of a caster beyond
+// it (reaching above the light's horizon) would need a cube map, and count as lit.
+inline constexpr float kMaxShadowHalfAngleDegrees = 80.0f;
+
+// A perspective frustum from the light looking straight down, fitted to the shadow casters as the
+// light sees them: each side is the plane through the light tangent to the outermost caster's
+// bounding sphere, so every point a caster can shadow lies inside (a shadow is the caster's cone
+// seen from the light, and the cone stays inside every plane through the apex that holds the
+// sphere). Near: the nearest caster; far: the farthest receiver (the receiver box's lowest point).
+// Without casters, the frustum holds the receivers below the light.
+LightView fitShadowFrustum(const PointLight& light, std::span<const BoundingSphere> casters, const Aabb& receivers);
 
 // Normalised weights of a 5-tap Gaussian: centre, 1 and 2 texels away.
 std::array<float, 3> gaussianWeights5(float sigma);

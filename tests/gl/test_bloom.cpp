@@ -65,7 +65,7 @@ TEST_P(Bloom, EachStepMatchesTheCpu) {
   pass.settings.threshold = 1.0f;
   pass.settings.sigma = 1.3f;
   const BloomOut out = pass.add(graph, hdr);
-  const int hw = std::max(W / 2, 1), hh = std::max(H / 2, 1);
+  const int hw = (W + 1) / 2, hh = (H + 1) / 2;
   ASSERT_EQ(graph.size(out.bright), glm::ivec2(hw, hh));
 
   Rgb bright{hw, hh, std::vector<glm::vec3>(static_cast<size_t>(hw) * hh)};

@@ -1,13 +1,18 @@
 // Whole frames of the test room at 320x180: lit and shadowed where the geometry says, not flat,
 // close to the committed golden image, and robust to any frame size including 0x0.
 #include <OpenImageIO/imageio.h>
+#include <glm/gtc/packing.hpp>
 
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
+#include <set>
 
 #include "gl_test.hpp"
 #include "image_io.hpp"
 #include "renderer.hpp"
+#include "golden.hpp"
+#include "scene_reference.hpp"
 #include "ui.hpp"
 
 namespace ew {
@@ -15,101 +20,244 @@ namespace {
 
 constexpr int W = 320, H = 180;
 
-// Whether the segment a-b passes through the box lo-hi (slab test).
-bool segmentHitsBox(glm::vec3 a, glm::vec3 b, glm::vec3 lo, glm::vec3 hi) {
-  float t0 = 0.0f, t1 = 1.0f;
-  const glm::vec3 d = b - a;
-  for (int i = 0; i < 3; ++i) {
-    if (std::abs(d[i]) < 1e-9f) {
-      if (a[i] < lo[i] || a[i] > hi[i]) return false;
-      continue;
-    }
-    float n = (lo[i] - a[i]) / d[i], f = (hi[i] - a[i]) / d[i];
-    if (n > f) std::swap(n, f);
-    t0 = std::max(t0, n);
-    t1 = std::min(t1, f);
-    if (t0 > t1) return false;
-  }
-  return true;
-}
-
 class Frame : public test::GlTest {
 protected:
-  // World boxes of the cubes (exact) and of every object but the room (conservative for the
-  // spheres); all test-scene meshes span [-0.5, 0.5]^3.
-  std::vector<std::pair<glm::vec3, glm::vec3>> boxes(bool cubesOnly) const {
-    std::vector<std::pair<glm::vec3, glm::vec3>> out;
-    for (size_t i = 1; i < scene.items.size(); ++i) {
-      if (cubesOnly && scene.items[i].mesh != scene.meshes[1].get()) continue;
-      const glm::mat4& m = scene.items[i].model;
-      out.push_back({glm::vec3(m * glm::vec4(-0.5f, -0.5f, -0.5f, 1)), glm::vec3(m * glm::vec4(0.5f, 0.5f, 0.5f, 1))});
-    }
+  // The default view, and one at the short wall behind the pillar, whose shadow climbs the wall.
+  std::vector<Camera> cameras() const {
+    Camera wall = scene.camera;
+    wall.position = {-1.0f, 2.5f, 4.0f};
+    wall.target = {-10.0f, 1.2f, -0.5f};
+    return {scene.camera, wall};
+  }
+
+  // The CPU's view of pixel (x, y): the ray through its centre, and what it hits.
+  std::optional<test::SurfaceHit> hitAt(const FrameInputs& f, int x, int y) const {
+    const glm::vec2 ndc = (glm::vec2(x, y) + 0.5f) / glm::vec2(W, H) * 2.0f - 1.0f;
+    const glm::vec4 a = f.invViewProj * glm::vec4(ndc, -1.0f, 1.0f), b = f.invViewProj * glm::vec4(ndc, 1.0f, 1.0f);
+    const glm::vec3 from = glm::vec3(a) / a.w, dir = glm::normalize(glm::vec3(b) / b.w - from);
+    return reference.cast(from, dir, 1e4f, false);
+  }
+
+  // Pixels well inside one face: the pixel and its four neighbours hit the same item, the same
+  // plane and the same checker cell. Every third pixel in each direction.
+  std::vector<std::pair<glm::ivec2, test::SurfaceHit>> interiorPixels(const FrameInputs& f) const {
+    std::vector<std::pair<glm::ivec2, test::SurfaceHit>> out;
+    for (int y = 1; y < H - 1; y += 3)
+      for (int x = 1; x < W - 1; x += 3) {
+        const auto h = hitAt(f, x, y);
+        if (!h) continue;
+        bool interior = true;
+        for (const glm::ivec2 d : {glm::ivec2(1, 0), glm::ivec2(-1, 0), glm::ivec2(0, 1), glm::ivec2(0, -1)}) {
+          const auto n = hitAt(f, x + d.x, y + d.y);
+          interior = interior && n && n->item == h->item && glm::dot(n->faceNormal, h->faceNormal) > 0.9999f &&
+                     reference.checkerCell(*n) == reference.checkerCell(*h);
+        }
+        if (interior) out.push_back({{x, y}, *h});
+      }
     return out;
   }
 
+  // 0 when the light is blocked from every point of a 10 cm disc around the hit, 1 when from
+  // none, -1 when the disc straddles a shadow edge (PCF and the normal offset blur it there).
+  float cpuShadow(const test::SurfaceHit& h) const {
+    const glm::vec3 n = h.faceNormal, t = glm::normalize(glm::cross(n, std::abs(n.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0)));
+    const glm::vec3 b = glm::cross(n, t);
+    int blocked = 0, samples = 0;
+    for (int i = -1; i < 8; ++i) {
+      const float a = 0.785398f * static_cast<float>(i);
+      const glm::vec3 p = h.position + n * 1e-3f + (i < 0 ? glm::vec3(0) : 0.1f * (std::cos(a) * t + std::sin(a) * b));
+      blocked += reference.occluded(p, scene.light.position);
+      ++samples;
+    }
+    return blocked == samples ? 0.0f : blocked == 0 ? 1.0f : -1.0f;
+  }
+
   Scene scene = makeTestScene();
+  test::SceneReference reference{scene, testSceneMeshes()};
   Renderer renderer{gl::Profiler::Mode::CpuSync};
 };
 
-// Scans the floor on a 25 cm grid. A point the camera sees is "shadowed" when a cube blocks the
-// light from it and from every point 30 cm around it, "lit" when no object's box is in the way
-// of any of them; both by ray-box tests on the CPU. Then the frame must agree: the shadowed
-// pixels hold only the ambient term, the lit ones far more.
-TEST_F(Frame, LitAndShadowedWhereTheGeometrySays) {
-  ASSERT_TRUE(renderer.render(scene, scene.camera, W, H, nullptr).valid());
-  RenderGraph& g = renderer.graph;
-  const auto hdr = g.readRGBA(g.find("Lighting.HDR"));
-  const auto albedo = g.readRGBA(g.find("GBuffer.Albedo"));
-  const auto depth = g.readRGBA(g.find("GBuffer.Depth"));
-  const auto normal = g.readRGBA(g.find("GBuffer.Normal"));
-  const auto spec = g.readRGBA(g.find("GBuffer.Specular"));
-  const FrameInputs f = makeFrameInputs(scene, scene.camera, W, H);
-  const glm::vec3 light = scene.light.position;
-  const auto cubes = boxes(true), all = boxes(false);
-  const auto blocked = [&](glm::vec3 p, const auto& list) {
-    for (const auto& [lo, hi] : list)
-      if (segmentHitsBox(p, light, lo, hi)) return true;
-    return false;
-  };
-  int shadowed = 0, lit = 0;
-  double litLuminance = 0;
-  for (float x = -9.5f; x <= 9.5f; x += 0.25f)
-    for (float z = -6.5f; z <= 6.5f; z += 0.25f) {
-      const glm::vec3 p{x, 0.0f, z};
-      const glm::vec4 c = f.viewProj * glm::vec4(p, 1.0f);
-      const glm::vec2 ndc = glm::vec2(c) / c.w;
-      if (c.w <= 0 || glm::any(glm::greaterThanEqual(glm::abs(ndc), glm::vec2(1.0f)))) continue;
-      const glm::ivec2 px((ndc * 0.5f + 0.5f) * glm::vec2(W, H));
+float unorm(float v, int bits) {
+  const float steps = static_cast<float>((1 << bits) - 1);
+  return std::round(std::clamp(v, 0.0f, 1.0f) * steps) / steps;
+}
+// The step below (up = 0) or above (up = 1) v in a normalised integer of `bits` bits.
+float unormStep(float v, int bits, int up) {
+  const float steps = static_cast<float>((1 << bits) - 1), x = std::clamp(v, 0.0f, 1.0f) * steps;
+  return (up ? std::ceil(x) : std::floor(x)) / steps;
+}
+float half(float v) { return glm::unpackHalf1x16(glm::packHalf1x16(v)); }
+
+// The G-buffer at chosen pixels against the CPU ray cast: albedo (with the checker), the
+// interpolated normal, specular and shininess, window depth, each within its format's step.
+TEST_F(Frame, GeometryPassMatchesACpuRayCast) {
+  for (const Camera& cam : cameras()) {
+    ASSERT_TRUE(renderer.render(scene, cam, W, H, nullptr).valid());
+    const FrameInputs f = makeFrameInputs(scene, cam, W, H);
+    RenderGraph& g = renderer.graph;
+    const auto albedo = g.readRGBA(g.find("GBuffer.Albedo")), normal = g.readRGBA(g.find("GBuffer.Normal"));
+    const auto spec = g.readRGBA(g.find("GBuffer.Specular")), depth = g.readRGBA(g.find("GBuffer.Depth"));
+    std::set<size_t> items;
+    int checked = 0;
+    for (const auto& [px, h] : interiorPixels(f)) {
       const size_t i = static_cast<size_t>(px.y) * W + px.x;
-      // What the pixel shows, from its depth: it must be this floor point, not something in front.
-      const glm::vec2 centre = (glm::vec2(px) + 0.5f) / glm::vec2(W, H) * 2.0f - 1.0f;
-      const glm::vec4 w = f.invViewProj * glm::vec4(centre, depth[i] * 2.0f - 1.0f, 1.0f);
-      if (glm::distance(glm::vec3(w) / w.w, p) > 0.2f) continue;
-      bool allBlocked = true, noneBlocked = true;
-      for (float dx : {-0.3f, 0.0f, 0.3f})
-        for (float dz : {-0.3f, 0.0f, 0.3f}) {
-          allBlocked = allBlocked && blocked(p + glm::vec3(dx, 0, dz), cubes);
-          noneBlocked = noneBlocked && !blocked(p + glm::vec3(dx, 0, dz), all);
-        }
-      const glm::vec3 radiance(hdr[i * 4], hdr[i * 4 + 1], hdr[i * 4 + 2]);
-      if (allBlocked) {
-        ++shadowed;
-        for (int ch = 0; ch < 3; ++ch)
-          EXPECT_TRUE(test::near(radiance[ch], scene.ambient[ch] * albedo[i * 4 + ch], 2e-3f, 1e-4f)) << "shadowed at " << x << "," << z;
-      } else if (noneBlocked) {
-        ++lit;
-        litLuminance += luminance(radiance);
-        // Fully lit: exactly the unshadowed formula at what the pixel shows.
-        const glm::vec3 expected = shadePoint(glm::vec3(w) / w.w, glm::normalize(glm::vec3(normal[i * 4], normal[i * 4 + 1], normal[i * 4 + 2])),
-                                              glm::vec3(albedo[i * 4], albedo[i * 4 + 1], albedo[i * 4 + 2]), spec[i * 4],
-                                              std::max(spec[i * 4 + 1] * 256.0f, 1.0f), f.cameraPos, f.light, f.ambient, 1.0f);
-        for (int ch = 0; ch < 3; ++ch)
-          EXPECT_TRUE(test::near(radiance[ch], expected[ch], 2e-3f, 1e-4f)) << "lit at " << x << "," << z;
+      const glm::vec3 a = reference.albedo(h);
+      const Material& m = reference.material(h);
+      const glm::vec4 clip = f.viewProj * glm::vec4(h.position, 1.0f);
+      for (int c = 0; c < 3; ++c) {
+        ASSERT_NEAR(albedo[i * 4 + c], unorm(a[c], 10), 1.01f / 1023.0f) << "albedo at " << px.x << "," << px.y;
+        ASSERT_NEAR(normal[i * 4 + c], h.normal[c], 1e-3f) << "normal at " << px.x << "," << px.y;
       }
+      ASSERT_NEAR(spec[i * 4], unorm(m.specular, 8), 1.01f / 255.0f) << "specular at " << px.x << "," << px.y;
+      ASSERT_NEAR(spec[i * 4 + 1], unorm(m.shininess / 256.0f, 8), 1.01f / 255.0f) << "shininess at " << px.x << "," << px.y;
+      ASSERT_NEAR(depth[i], clip.z / clip.w * 0.5f + 0.5f, 2e-6f) << "depth at " << px.x << "," << px.y;
+      items.insert(h.item);
+      ++checked;
     }
-  EXPECT_GE(shadowed, 5) << "the camera should see some shadow on the floor";
-  EXPECT_GE(lit, 100);
-  EXPECT_GT(litLuminance / lit, 10.0 * luminance(scene.ambient * 0.6f)) << "lit floor should be far brighter than ambient";
+    EXPECT_GT(checked, 1500);
+    EXPECT_GE(items.size(), 4u) << "the pixels should cover the room and several objects";
+  }
+}
+
+// Lighting.HDR from the CPU's own geometry: where the CPU's ray tests say a pixel is shadowed
+// (from every point 10 cm around it) only ambient remains; where nothing blocks the light the
+// full formula holds. In both views, so the pillar's shadow must fall on the wall too.
+TEST_F(Frame, LitAndShadowedWhereTheGeometrySays) {
+  int wallShadowed = 0;
+  for (const Camera& cam : cameras()) {
+    ASSERT_TRUE(renderer.render(scene, cam, W, H, nullptr).valid());
+    const FrameInputs f = makeFrameInputs(scene, cam, W, H);
+    const auto hdr = renderer.graph.readRGBA(renderer.graph.find("Lighting.HDR"));
+    int shadowed = 0, lit = 0;
+    for (const auto& [px, h] : interiorPixels(f)) {
+      const float shadow = cpuShadow(h);
+      if (shadow < 0.0f) continue;
+      const size_t i = static_cast<size_t>(px.y) * W + px.x;
+      const Material& m = reference.material(h);
+      // As stored: albedo in 10 bits, the normal in half floats, specular terms in 8 bits. GL lets
+      // the conversion to a normalised integer take either of the two nearest steps (llvmpipe
+      // truncates), so the expected value is the range between the two.
+      glm::vec3 n;
+      for (int c = 0; c < 3; ++c) n[c] = half(h.normal[c]);
+      glm::vec3 range[2];
+      for (int side = 0; side < 2; ++side) {
+        glm::vec3 a = reference.albedo(h);
+        for (int c = 0; c < 3; ++c) a[c] = unormStep(a[c], 10, side);  // a higher shininess lowers the term
+        range[side] = shadePoint(h.position, glm::normalize(n), a, unormStep(m.specular, 8, side),
+                                 std::max(unormStep(m.shininess / 256.0f, 8, 1 - side) * 256.0f, 1.0f), f.cameraPos,
+                                 f.light, f.ambient, shadow);
+      }
+      for (int c = 0; c < 3; ++c) {
+        const float lo = std::min(range[0][c], range[1][c]), hi = std::max(range[0][c], range[1][c]);
+        const float tol = std::max(3e-3f * hi, 2e-4f), v = hdr[i * 4 + c];
+        ASSERT_TRUE(v >= lo - tol && v <= hi + tol)
+            << (shadow > 0 ? "lit" : "shadowed") << " pixel " << px.x << "," << px.y << " channel " << c << ": " << v
+            << " vs expected " << lo << ".." << hi << " at " << h.position.x << "," << h.position.y << "," << h.position.z;
+      }
+      (shadow > 0 ? lit : shadowed) += 1;
+      wallShadowed += shadow == 0.0f && h.position.x < -9.99f && h.position.y > 0.5f;
+    }
+    EXPECT_GE(shadowed, 30) << "the camera should see shadows";
+    EXPECT_GE(lit, 500);
+  }
+  EXPECT_GE(wallShadowed, 20) << "the pillar's shadow should climb the short wall";
+}
+
+// The lighting pass's shadow lookup against the same lookup on the CPU, at every pixel of a view
+// close to the blocks' feet, where contact shadows are: the position rebuilt from the stored
+// depth, moved along the stored normal, projected by the light's matrix, and 3x3 taps of the
+// stored shadow map compared with GL_LEQUAL. A bias, an offset or a tap one texel off changes
+// k somewhere. Pixels with a tap on a texel boundary or a comparison tie are left out.
+TEST_F(Frame, ShadowLookupMatchesTheCpuPcf) {
+  Camera cam = scene.camera;
+  cam.position = {6.2f, 1.3f, 5.4f};
+  cam.target = {4.0f, 0.2f, 3.0f};
+  ASSERT_TRUE(renderer.render(scene, cam, W, H, nullptr).valid());
+  const FrameInputs f = makeFrameInputs(scene, cam, W, H);
+  RenderGraph& g = renderer.graph;
+  const auto hdr = g.readRGBA(g.find("Lighting.HDR")), depth = g.readRGBA(g.find("GBuffer.Depth"));
+  const auto albedo = g.readRGBA(g.find("GBuffer.Albedo")), normal = g.readRGBA(g.find("GBuffer.Normal"));
+  const auto spec = g.readRGBA(g.find("GBuffer.Specular")), map = g.readRGBA(g.find("Shadow.Depth"));
+  const int n = renderer.shadow.settings.size;
+  const LightingSettings& ls = renderer.lighting.settings;
+  int checked = 0, partial = 0;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const size_t i = static_cast<size_t>(y) * W + x;
+      if (depth[i] >= 1.0f) continue;
+      const glm::vec2 ndc = (glm::vec2(x, y) + 0.5f) / glm::vec2(W, H) * 2.0f - 1.0f;
+      const glm::vec4 w = f.invViewProj * glm::vec4(ndc, depth[i] * 2.0f - 1.0f, 1.0f);
+      const glm::vec3 P = glm::vec3(w) / w.w;
+      const glm::vec3 N = glm::normalize(glm::vec3(normal[i * 4], normal[i * 4 + 1], normal[i * 4 + 2]));
+      const glm::vec4 c = f.lightView.viewProj * glm::vec4(P + N * ls.normalOffset, 1.0f);
+      float shadow = 1.0f;
+      bool ambiguous = false;
+      const glm::vec3 s = glm::vec3(c) / c.w * 0.5f + 0.5f;
+      if (c.w > 0 && glm::all(glm::greaterThanEqual(s, glm::vec3(0))) && glm::all(glm::lessThanEqual(s, glm::vec3(1)))) {
+        int k = 0;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const glm::vec2 t = (glm::vec2(s) + glm::vec2(dx, dy) / static_cast<float>(n)) * static_cast<float>(n);
+            const glm::vec2 fr = t - glm::floor(t);
+            ambiguous = ambiguous || glm::any(glm::lessThan(fr, glm::vec2(1e-3f))) || glm::any(glm::greaterThan(fr, glm::vec2(1 - 1e-3f)));
+            const glm::ivec2 texel = glm::clamp(glm::ivec2(glm::floor(t)), glm::ivec2(0), glm::ivec2(n - 1));
+            const float stored = map[static_cast<size_t>(texel.y) * n + texel.x], ref = s.z - ls.shadowBias;
+            ambiguous = ambiguous || std::abs(ref - stored) < 1e-6f;
+            k += ref <= stored;
+          }
+        shadow = static_cast<float>(k) / 9.0f;
+        partial += k > 0 && k < 9;
+      }
+      if (ambiguous) continue;
+      const glm::vec3 expected = shadePoint(P, N, glm::vec3(albedo[i * 4], albedo[i * 4 + 1], albedo[i * 4 + 2]), spec[i * 4],
+                                            std::max(spec[i * 4 + 1] * 256.0f, 1.0f), f.cameraPos, f.light, f.ambient, shadow);
+      for (int ch = 0; ch < 3; ++ch)
+        ASSERT_TRUE(test::near(hdr[i * 4 + ch], expected[ch], 2e-3f, 1e-4f)) << "pixel " << x << "," << y << " (CPU PCF " << shadow << ")";
+      ++checked;
+    }
+  EXPECT_GT(checked, W * H * 9 / 10);
+  EXPECT_GT(partial, 100) << "the view should hold many PCF edge pixels";
+}
+
+// Shadow.Depth at every 7th texel against the CPU: the ray from the light through the texel's
+// centre, the nearest caster it meets, projected by the light's matrix. Without polygon offset
+// the two agree to float precision; texels that meet nothing keep the cleared 1.
+TEST_F(Frame, ShadowMapMatchesACpuProjection) {
+  renderer.shadow.settings.slopeScale = 0.0f;
+  renderer.shadow.settings.units = 0.0f;
+  ASSERT_TRUE(renderer.render(scene, scene.camera, W, H, nullptr).valid());
+  const FrameInputs f = makeFrameInputs(scene, scene.camera, W, H);
+  const int n = renderer.shadow.settings.size;
+  const auto map = renderer.graph.readRGBA(renderer.graph.find("Shadow.Depth"));
+  const glm::mat4 inv = glm::inverse(f.lightView.viewProj);
+  const glm::vec3 light = scene.light.position;
+  int hits = 0, empty = 0;
+  for (int y = 3; y < n; y += 7)
+    for (int x = 3; x < n; x += 7) {
+      const glm::vec2 ndc = (glm::vec2(x, y) + 0.5f) / static_cast<float>(n) * 2.0f - 1.0f;
+      const glm::vec4 far = inv * glm::vec4(ndc, 1.0f, 1.0f);
+      const glm::vec3 dir = glm::normalize(glm::vec3(far) / far.w - light);
+      const auto h = reference.cast(light, dir, 1e4f, true);
+      const float stored = map[static_cast<size_t>(y) * n + x];
+      if (!h) {
+        ASSERT_EQ(stored, 1.0f) << "texel " << x << "," << y << " sees no caster";
+        ++empty;
+        continue;
+      }
+      const glm::vec4 c = f.lightView.viewProj * glm::vec4(h->position, 1.0f);
+      const float expected = c.z / c.w * 0.5f + 0.5f;
+      if (expected >= 1.0f) continue;  // beyond the far plane (below the floor): clipped
+      // Edge texels may catch a neighbour's triangle; those differ by far more than this.
+      if (std::abs(stored - expected) > 1e-5f) {
+        const auto n1 = reference.cast(light, glm::normalize(dir + glm::vec3(1e-3f, 0, 0)), 1e4f, true);
+        const auto n2 = reference.cast(light, glm::normalize(dir + glm::vec3(0, 0, 1e-3f)), 1e4f, true);
+        if (!n1 || !n2 || n1->item != h->item || n2->item != h->item) continue;
+      }
+      ASSERT_NEAR(stored, expected, 1e-5f) << "texel " << x << "," << y;
+      ++hits;
+    }
+  EXPECT_GT(hits, 2000);
+  EXPECT_GT(empty, 10000);
 }
 
 TEST_F(Frame, IsNotFlat) {
@@ -131,35 +279,11 @@ TEST_F(Frame, IsNotFlat) {
   for (float v : renderer.graph.readRGBA(renderer.graph.find("Lighting.HDR"))) ASSERT_TRUE(std::isfinite(v));
 }
 
-// Golden image: tests/golden/frame_320x180.png, made on llvmpipe. Regenerate with
-// EDELWEISS_UPDATE_GOLDEN=1 after a deliberate change, and look at it before committing.
+// Golden image: tests/golden/frame_320x180.png, made on llvmpipe (bounds in golden.hpp).
+// Regenerate with EDELWEISS_UPDATE_GOLDEN=1 after a deliberate change, and look at it first.
 TEST_F(Frame, MatchesTheGoldenImage) {
-  const Image8 img = readbackLDR(renderer.graph, renderer.render(scene, scene.camera, W, H, nullptr));
-  const std::filesystem::path golden = std::filesystem::path(EDELWEISS_GOLDEN_DIR) / "frame_320x180.png";
-  if (std::getenv("EDELWEISS_UPDATE_GOLDEN")) {
-    std::string error;
-    ASSERT_TRUE(writeImage(golden, img, error)) << error;
-    GTEST_SKIP() << "wrote " << golden;
-  }
-  auto in = OIIO::ImageInput::open(golden.string());
-  ASSERT_TRUE(in) << "cannot read " << golden << ": " << OIIO::geterror();
-  const OIIO::ImageSpec& spec = in->spec();
-  ASSERT_EQ(spec.width, W);
-  ASSERT_EQ(spec.height, H);
-  ASSERT_EQ(spec.nchannels, 4);
-  std::vector<uint8_t> ref(img.rgba.size());
-  ASSERT_TRUE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT8, ref.data()));
-  // Tolerance: rasterisers may differ on edge pixels and in the last bit of a shader; the mean
-  // difference stays below 1 level and no more than 1% of channels differ by more than 8.
-  double total = 0;
-  size_t far = 0;
-  for (size_t i = 0; i < ref.size(); ++i) {
-    const int d = std::abs(int(ref[i]) - int(img.rgba[i]));
-    total += d;
-    far += d > 8;
-  }
-  EXPECT_LT(total / ref.size(), 1.0);
-  EXPECT_LT(far, ref.size() / 100);
+  test::expectMatchesGolden(readbackLDR(renderer.graph, renderer.render(scene, scene.camera, W, H, nullptr)),
+                            "frame_320x180");
 }
 
 TEST_F(Frame, SurvivesEverySize) {
@@ -175,7 +299,7 @@ TEST_F(Frame, SurvivesEverySize) {
     RenderGraph& g = renderer.graph;
     EXPECT_EQ(g.size(ldr), s);
     EXPECT_EQ(g.size(g.find("GBuffer.Depth")), s);
-    EXPECT_EQ(g.size(g.find("Bloom.BlurV")), glm::max(s / 2, glm::ivec2(1)));
+    EXPECT_EQ(g.size(g.find("Bloom.BlurV")), (s + 1) / 2);
     EXPECT_EQ(g.size(g.find("Shadow.Depth")), glm::ivec2(2048));
   }
 }

@@ -48,7 +48,7 @@ protected:
     frame.invViewProj = glm::inverse(frame.viewProj);
     frame.light = {{1.0f, 4.0f, 1.0f}, {1.0f, 0.9f, 0.7f}, 5.0f, {1.0f, 0.09f, 0.032f}};
     frame.ambient = {0.05f, 0.06f, 0.07f};
-    frame.lightView = fitShadowFrustum(frame.light, {{-10, 0, -7}, {10, 6, 7}});
+    frame.lightView = fitShadowFrustum(frame.light, {}, {{-10, 0, -7}, {10, 6, 7}});
   }
 
   // Lights the G-buffer with a shadow map whose every texel holds `shadowDepth`.

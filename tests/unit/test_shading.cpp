@@ -2,6 +2,8 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <vector>
+
 #include "shading.hpp"
 
 namespace ew {
@@ -15,37 +17,93 @@ glm::vec3 project(const glm::mat4& m, glm::vec3 p) {
 const Aabb kRoom{{-10.0f, 0.0f, -7.0f}, {10.0f, 6.0f, 7.0f}};
 const PointLight kLight{{0.0f, 4.5f, 0.0f}, glm::vec3(1.0f), 1.0f, {1.0f, 0.0f, 0.0f}};
 
-TEST(ShadowFrustum, HoldsTheWholeFloorAndIsTight) {
-  const LightView v = fitShadowFrustum(kLight, kRoom);
-  float widest = 0.0f;
-  for (float x : {kRoom.min.x, kRoom.max.x})
-    for (float z : {kRoom.min.z, kRoom.max.z}) {
-      const glm::vec3 ndc = project(v.viewProj, {x, kRoom.min.y, z});
+// Points on a sphere, roughly evenly spread (a Fibonacci lattice).
+std::vector<glm::vec3> spherePoints(const BoundingSphere& s, int n) {
+  std::vector<glm::vec3> out;
+  for (int i = 0; i < n; ++i) {
+    const float y = 1.0f - 2.0f * (i + 0.5f) / n, r = std::sqrt(1.0f - y * y), phi = 2.39996323f * i;
+    out.push_back(s.center + s.radius * glm::vec3(r * std::cos(phi), y, r * std::sin(phi)));
+  }
+  return out;
+}
+
+// Casters like the test room's: blocks, spheres, a pillar near the short wall.
+const std::vector<BoundingSphere> kCasters{
+    {{0, 0.5f, 0}, 0.87f}, {{0, 1.5f, 0}, 0.5f}, {{4, 0.6f, 3}, 0.87f}, {{-4, 0.6f, -3}, 0.87f},
+    {{-4, 0.6f, 3}, 0.6f}, {{4, 0.6f, -3}, 0.6f}, {{-7, 1.5f, 0}, 1.56f}};
+
+TEST(ShadowFrustum, HoldsEveryCasterAndTouchesTheOutermost) {
+  const LightView v = fitShadowFrustum(kLight, kCasters, kRoom);
+  float widest[4] = {};  // +x, -x, +y, -y in NDC
+  for (const BoundingSphere& s : kCasters)
+    for (const glm::vec3& p : spherePoints(s, 2000)) {
+      const glm::vec3 ndc = project(v.viewProj, p);
       EXPECT_LE(std::abs(ndc.x), 1.0f + 1e-5f);
       EXPECT_LE(std::abs(ndc.y), 1.0f + 1e-5f);
       EXPECT_GT(ndc.z, -1.0f);
-      EXPECT_LT(ndc.z, 1.0f);
-      widest = std::max({widest, std::abs(ndc.x), std::abs(ndc.y)});
+      if (p.y >= kRoom.min.y) EXPECT_LT(ndc.z, 1.0f);  // a sphere may reach below the floor
+      widest[0] = std::max(widest[0], ndc.x), widest[1] = std::max(widest[1], -ndc.x);
+      widest[2] = std::max(widest[2], ndc.y), widest[3] = std::max(widest[3], -ndc.y);
     }
-  EXPECT_NEAR(widest, 1.0f, 1e-4f) << "the frustum should touch the farthest wall";
-  // 20 m x 14 m room, light 4.5 m above the floor: 2 atan(10 / 4.5) = 131.5 degrees.
-  EXPECT_NEAR(glm::degrees(v.fovY), 2.0f * glm::degrees(std::atan(10.0f / 4.5f)), 1e-3f);
-  // Straight down: the point under the light is the centre of the map.
-  const glm::vec3 centre = project(v.viewProj, {0.0f, 0.0f, 0.0f});
-  EXPECT_NEAR(centre.x, 0.0f, 1e-6f);
-  EXPECT_NEAR(centre.y, 0.0f, 1e-6f);
+  for (float w : widest) EXPECT_NEAR(w, 1.0f, 2e-3f) << "each side should touch a caster";
+  // The pillar near the -x wall sets the left side: its centre 66.8 degrees out, its tangent
+  // asin(1.56 / 7.6) further.
+  const float pillar = std::atan2(7.0f, 3.0f) + std::asin(1.56f / std::sqrt(49.0f + 9.0f));
+  EXPECT_NEAR(v.left, -std::tan(pillar), 1e-4f);
+  EXPECT_NEAR(v.farZ, 1.01f * 4.5f, 1e-5f) << "the far plane lies just below the floor";
+  EXPECT_LT(v.nearZ, 4.5f - 1.5f - 0.5f) << "the near plane lies above the highest caster";
 }
 
-TEST(ShadowFrustum, FollowsAnOffCentreLight) {
-  PointLight l = kLight;
-  l.position = {3.0f, 5.0f, -2.0f};
-  const LightView v = fitShadowFrustum(l, kRoom);
-  EXPECT_NEAR(glm::degrees(v.fovY), 2.0f * glm::degrees(std::atan(13.0f / 5.0f)), 1e-3f);
+// The point of the fit: every point a caster can shadow is inside the frustum. Walk the shadow
+// cone of each caster from its sphere down to the floor and out to the walls.
+TEST(ShadowFrustum, HoldsEveryPointACasterCanShadow) {
+  const LightView v = fitShadowFrustum(kLight, kCasters, kRoom);
+  int inRoom = 0;
+  for (const BoundingSphere& s : kCasters)
+    for (const glm::vec3& p : spherePoints(s, 500)) {
+      const glm::vec3 dir = p - kLight.position;
+      for (float t = 1.0f; t < 20.0f; t += 0.25f) {
+        const glm::vec3 q = kLight.position + dir * t;
+        if (glm::any(glm::lessThan(q, kRoom.min)) || glm::any(glm::greaterThan(q, kRoom.max))) break;
+        ++inRoom;
+        const glm::vec3 ndc = project(v.viewProj, q);
+        ASSERT_LE(std::max(std::abs(ndc.x), std::abs(ndc.y)), 1.0f + 1e-5f) << q.x << " " << q.y << " " << q.z;
+        ASSERT_LE(ndc.z, 1.0f) << "beyond the far plane at " << q.x << " " << q.y << " " << q.z;
+      }
+    }
+  EXPECT_GT(inRoom, 4000);
+}
+
+TEST(ShadowFrustum, IsOffCentreWhenTheCastersAre) {
+  const std::vector<BoundingSphere> casters{{{6, 1, 2}, 0.5f}};
+  const LightView v = fitShadowFrustum(kLight, casters, kRoom);
+  EXPECT_GT(v.left, 0.0f) << "a caster on one side needs none of the other";
+  EXPECT_GT(v.right, v.left);
+  EXPECT_GT(v.top, v.bottom);
+  for (const glm::vec3& p : spherePoints(casters[0], 500)) {
+    const glm::vec3 ndc = project(v.viewProj, p);
+    EXPECT_LE(std::max(std::abs(ndc.x), std::abs(ndc.y)), 1.0f + 1e-5f);
+  }
+}
+
+TEST(ShadowFrustum, WithoutCastersHoldsTheFloor) {
+  const LightView v = fitShadowFrustum(kLight, {}, kRoom);
   for (float x : {kRoom.min.x, kRoom.max.x})
     for (float z : {kRoom.min.z, kRoom.max.z}) {
-      const glm::vec3 ndc = project(v.viewProj, {x, 0.0f, z});
-      EXPECT_LE(std::max(std::abs(ndc.x), std::abs(ndc.y)), 1.0f + 1e-5f);
+      const glm::vec3 ndc = project(v.viewProj, {x, kRoom.min.y, z});
+      EXPECT_NEAR(std::abs(ndc.x), 1.0f, 1e-4f);
+      EXPECT_NEAR(std::abs(ndc.y), 1.0f, 1e-4f);
     }
+  EXPECT_NEAR(v.right, 10.0f / 4.5f, 1e-5f);
+  EXPECT_NEAR(v.top, 7.0f / 4.5f, 1e-5f);
+}
+
+TEST(ShadowFrustum, ACasterAboveTheLightsHorizonIsClamped) {
+  const std::vector<BoundingSphere> casters{{{3, 4.6f, 0}, 0.5f}, {{-1, 1, 0}, 0.3f}};
+  const LightView v = fitShadowFrustum(kLight, casters, kRoom);
+  EXPECT_NEAR(v.right, std::tan(glm::radians(kMaxShadowHalfAngleDegrees)), 1e-4f);
+  EXPECT_GE(v.nearZ, 0.05f);
+  EXPECT_TRUE(std::isfinite(v.viewProj[0][0]) && std::isfinite(v.viewProj[2][2]));
 }
 
 TEST(Gaussian, WeightsAreNormalisedAndFollowTheBell) {
