@@ -11,9 +11,9 @@ BloomPass::BloomPass()
                            {{GL_VERTEX_SHADER, "common/fullscreen.vert"}, {GL_FRAGMENT_SHADER, "bloom/bright.frag"}})),
       blur_(buildProgram("Bloom.BlurProgram",
                          {{GL_VERTEX_SHADER, "common/fullscreen.vert"}, {GL_FRAGMENT_SHADER, "bloom/blur.frag"}})),
-      uThreshold_(glGetUniformLocation(bright_.id(), "u_threshold")),
-      uWeights_(glGetUniformLocation(blur_.id(), "u_weights")),
-      uDirection_(glGetUniformLocation(blur_.id(), "u_direction")) {}
+      uThreshold_(requireUniform(bright_, "u_threshold")),
+      uWeights_(requireUniform(blur_, "u_weights")),
+      uDirection_(requireUniform(blur_, "u_direction")) {}
 
 BloomOut BloomPass::add(RenderGraph& graph, TexId hdr) {
   auto scope = graph.pass("Bloom");

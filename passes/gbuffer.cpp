@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <stdexcept>
 
 #include "gl/shader.hpp"
 
@@ -21,33 +22,43 @@ std::string gbufferDefines() {
   return out;
 }
 
+TexId& GBufferOut::channel(std::string_view name) {
+  if (name == "GBuffer.Albedo") return albedo;
+  if (name == "GBuffer.Normal") return normal;
+  if (name == "GBuffer.Specular") return specular;
+  if (name == "GBuffer.Depth") return depth;
+  throw std::logic_error("GBufferOut has no channel '" + std::string(name) + "'");
+}
+
 GBufferPass::GBufferPass()
     : program_(buildProgram("GBuffer.Program",
                             {{GL_VERTEX_SHADER, "gbuffer/gbuffer.vert"}, {GL_FRAGMENT_SHADER, "gbuffer/gbuffer.frag"}},
                             gbufferDefines())) {
-  const GLuint p = program_.id();
-  uViewProj_ = glGetUniformLocation(p, "u_viewProj");
-  uModel_ = glGetUniformLocation(p, "u_model");
-  uNormalMatrix_ = glGetUniformLocation(p, "u_normalMatrix");
-  uAlbedo_ = glGetUniformLocation(p, "u_albedo");
-  uSpecular_ = glGetUniformLocation(p, "u_specular");
-  uShininess_ = glGetUniformLocation(p, "u_shininess");
-  uChecker_ = glGetUniformLocation(p, "u_checker");
+  uViewProj_ = requireUniform(program_, "u_viewProj");
+  uModel_ = requireUniform(program_, "u_model");
+  uNormalMatrix_ = requireUniform(program_, "u_normalMatrix");
+  uAlbedo_ = requireUniform(program_, "u_albedo");
+  uSpecular_ = requireUniform(program_, "u_specular");
+  uShininess_ = requireUniform(program_, "u_shininess");
+  uChecker_ = requireUniform(program_, "u_checker");
 }
 
 GBufferOut GBufferPass::add(RenderGraph& graph, const FrameInputs& frame, std::span<const DrawItem> items) {
   auto scope = graph.pass("GBuffer");
-  TexId colour[3];
-  TexId depth;
+  GBufferOut out;
+  std::vector<TexId> colour;
   for (const auto& c : kGBufferChannels) {
-    const TexId t = graph.texture(c.name, {c.format, SizeRule::Full});
-    (c.slot < 0 ? depth : colour[c.slot]) = t;
+    const TexId t = out.channel(c.name) = graph.texture(c.name, {c.format, SizeRule::Full});
+    if (c.slot >= 0) {
+      colour.resize(std::max(colour.size(), static_cast<size_t>(c.slot) + 1));
+      colour[static_cast<size_t>(c.slot)] = t;
+    }
   }
-  const GLuint fb = graph.framebuffer("GBuffer.FB", {colour[0], colour[1], colour[2]}, depth);
+  const GLuint fb = graph.framebuffer("GBuffer.FB", colour, out.depth);
   glBindFramebuffer(GL_FRAMEBUFFER, fb);
   glViewport(0, 0, graph.width(), graph.height());
   const float zero[4] = {0, 0, 0, 0}, one = 1.0f;
-  for (int i = 0; i < 3; ++i) glClearNamedFramebufferfv(fb, GL_COLOR, i, zero);
+  for (size_t i = 0; i < colour.size(); ++i) glClearNamedFramebufferfv(fb, GL_COLOR, static_cast<GLint>(i), zero);
   glClearNamedFramebufferfv(fb, GL_DEPTH, 0, &one);
 
   glEnable(GL_DEPTH_TEST);
@@ -69,7 +80,7 @@ GBufferOut GBufferPass::add(RenderGraph& graph, const FrameInputs& frame, std::s
     item.mesh->draw();
   }
   glDisable(GL_CULL_FACE);
-  return {colour[0], colour[1], colour[2], depth};
+  return out;
 }
 
 }  // namespace ew

@@ -7,6 +7,7 @@
 #include <span>
 #include <string>
 
+#include "common/bindings.h"
 #include "render_graph.hpp"
 #include "scene.hpp"
 
@@ -15,17 +16,18 @@ namespace ew {
 struct GBufferChannel {
   const char* name;
   GLenum format;
-  int slot;  // MRT location; -1 for the depth attachment
+  int slot;     // MRT location; -1 for the depth attachment
+  int binding;  // texture unit the lighting pass (and any reader) binds it to
   const char* contents;
 };
 
 inline constexpr GBufferChannel kGBufferChannels[] = {
     // Linear 10-bit rather than sRGB8: exact to decode everywhere (llvmpipe's sRGB decode is an
     // approximation, up to 2% off), and 4x finer than linear 8-bit in the darks.
-    {"GBuffer.Albedo", GL_RGB10_A2, 0, "rgb: linear base colour, a: 1"},
-    {"GBuffer.Normal", GL_RGBA16F, 1, "xyz: world-space unit normal, w: 0"},
-    {"GBuffer.Specular", GL_RG8, 2, "r: specular intensity, g: shininess / 256"},
-    {"GBuffer.Depth", GL_DEPTH_COMPONENT32F, -1, "window-space depth, 1 = nothing drawn"},
+    {"GBuffer.Albedo", GL_RGB10_A2, 0, TEX_GBUFFER_ALBEDO, "rgb: linear base colour, a: 1"},
+    {"GBuffer.Normal", GL_RGBA16F, 1, TEX_GBUFFER_NORMAL, "xyz: world-space unit normal, w: 0"},
+    {"GBuffer.Specular", GL_RG8, 2, TEX_GBUFFER_SPECULAR, "r: specular intensity, g: shininess / 255 (SHININESS_SCALE)"},
+    {"GBuffer.Depth", GL_DEPTH_COMPONENT32F, -1, TEX_GBUFFER_DEPTH, "window-space depth, 1 = nothing drawn"},
 };
 
 // "#define GBUFFER_ALBEDO_SLOT 0\n..." for every colour channel.
@@ -33,6 +35,9 @@ std::string gbufferDefines();
 
 struct GBufferOut {
   TexId albedo, normal, specular, depth;
+  // The field that holds the channel called `name` (kGBufferChannels); throws on any other name.
+  TexId& channel(std::string_view name);
+  TexId channel(std::string_view name) const { return const_cast<GBufferOut*>(this)->channel(name); }
 };
 
 class GBufferPass {

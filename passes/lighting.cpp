@@ -11,7 +11,7 @@ LightingPass::LightingPass()
     : program_(buildProgram("Lighting.Program", {{GL_VERTEX_SHADER, "common/fullscreen.vert"},
                                                  {GL_FRAGMENT_SHADER, "lighting/lighting.frag"}})),
       shadowSampler_(gl::createSampler("Lighting.ShadowSampler")) {
-  for (size_t i = 0; i < std::size(kUniforms); ++i) uniforms_[i] = glGetUniformLocation(program_.id(), kUniforms[i]);
+  for (size_t i = 0; i < std::size(kUniforms); ++i) uniforms_[i] = requireUniform(program_, kUniforms[i]);
   const GLuint s = shadowSampler_.id();
   glSamplerParameteri(s, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
   glSamplerParameteri(s, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
@@ -31,10 +31,7 @@ TexId LightingPass::add(RenderGraph& graph, const GBufferOut& g, TexId shadow, c
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_BLEND);
 
-  glBindTextureUnit(TEX_GBUFFER_ALBEDO, graph.glName(g.albedo));
-  glBindTextureUnit(TEX_GBUFFER_NORMAL, graph.glName(g.normal));
-  glBindTextureUnit(TEX_GBUFFER_SPECULAR, graph.glName(g.specular));
-  glBindTextureUnit(TEX_GBUFFER_DEPTH, graph.glName(g.depth));
+  for (const auto& c : kGBufferChannels) glBindTextureUnit(static_cast<GLuint>(c.binding), graph.glName(g.channel(c.name)));
   glBindTextureUnit(TEX_SHADOW_DEPTH, graph.glName(shadow));
   glBindSampler(TEX_SHADOW_DEPTH, shadowSampler_.id());
 

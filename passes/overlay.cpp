@@ -11,7 +11,7 @@ namespace ew {
 OverlayPass::OverlayPass()
     : program_(buildProgram("Overlay.Program",
                             {{GL_VERTEX_SHADER, "overlay/overlay.vert"}, {GL_FRAGMENT_SHADER, "overlay/overlay.frag"}})),
-      uProjection_(glGetUniformLocation(program_.id(), "u_projection")),
+      uProjection_(requireUniform(program_, "u_projection")),
       vao_(gl::createVertexArray("Overlay.VAO")),
       vertices_(gl::createBuffer("Overlay.Vertices")),
       indices_(gl::createBuffer("Overlay.Indices")) {
@@ -44,11 +44,14 @@ void OverlayPass::ensureFont() {
   atlas->SetTexID(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(font_.id())));
 }
 
-void OverlayPass::add(RenderGraph& graph, TexId target, const ImDrawData* draw) {
-  if (!draw || draw->CmdListsCount == 0) return;
+TexId OverlayPass::add(RenderGraph& graph, TexId ldr, const ImDrawData* draw) {
+  if (!draw || draw->CmdListsCount == 0) return ldr;
   auto scope = graph.pass("Overlay");
   ensureFont();
+  const TexId target = graph.texture("Overlay.LDR", {graph.format(ldr), SizeRule::Full});
   const glm::ivec2 size = graph.size(target);
+  glCopyImageSubData(graph.glName(ldr), GL_TEXTURE_2D, 0, 0, 0, 0, graph.glName(target), GL_TEXTURE_2D, 0, 0, 0, 0,
+                     size.x, size.y, 1);
   glBindFramebuffer(GL_FRAMEBUFFER, graph.framebuffer("Overlay.FB", {target}));
   glViewport(0, 0, size.x, size.y);
   glEnable(GL_BLEND);
@@ -98,6 +101,7 @@ void OverlayPass::add(RenderGraph& graph, TexId target, const ImDrawData* draw) 
   }
   glDisable(GL_SCISSOR_TEST);
   glDisable(GL_BLEND);
+  return target;
 }
 
 }  // namespace ew

@@ -1,6 +1,6 @@
-// Overlay. Reads: Dear ImGui's draw lists for this frame (text, panels) and its font atlas.
-// Writes: over Tonemap.LDR, alpha-blended, so the PNG a headless run writes shows what the
-// window shows. Our own renderer for ImDrawData rather than imgui_impl_opengl3, so the overlay
+// Overlay. Reads: Tonemap.LDR, Dear ImGui's draw lists for this frame (text, panels) and its font
+// atlas. Writes: Overlay.LDR, a copy of Tonemap.LDR with the overlay alpha-blended over it, so the
+// PNG a headless run writes shows what the window shows while Tonemap.LDR stays the clean frame. Our own renderer for ImDrawData rather than imgui_impl_opengl3, so the overlay
 // goes through the same GL layer as every pass: labelled objects, a debug group, a timer, and
 // no GL loader of its own (headless EGL has no GLX to load from).
 #pragma once
@@ -13,7 +13,8 @@ namespace ew {
 class OverlayPass {
 public:
   OverlayPass();
-  void add(RenderGraph& graph, TexId target, const ImDrawData* draw);
+  // Returns Overlay.LDR, or `ldr` itself when there is nothing to draw.
+  TexId add(RenderGraph& graph, TexId ldr, const ImDrawData* draw);
 
 private:
   void ensureFont();

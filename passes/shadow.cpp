@@ -9,8 +9,8 @@ namespace ew {
 ShadowPass::ShadowPass()
     : program_(buildProgram("Shadow.Program", {{GL_VERTEX_SHADER, "shadow/shadow.vert"},
                                                {GL_FRAGMENT_SHADER, "shadow/shadow.frag"}})),
-      uLightViewProj_(glGetUniformLocation(program_.id(), "u_lightViewProj")),
-      uModel_(glGetUniformLocation(program_.id(), "u_model")) {}
+      uLightViewProj_(requireUniform(program_, "u_lightViewProj")),
+      uModel_(requireUniform(program_, "u_model")) {}
 
 TexId ShadowPass::add(RenderGraph& graph, const LightView& light, std::span<const DrawItem> items) {
   auto scope = graph.pass("Shadow");

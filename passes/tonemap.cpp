@@ -8,9 +8,9 @@ namespace ew {
 TonemapPass::TonemapPass()
     : program_(buildProgram("Tonemap.Program", {{GL_VERTEX_SHADER, "common/fullscreen.vert"},
                                                 {GL_FRAGMENT_SHADER, "tonemap/tonemap.frag"}})),
-      uExposure_(glGetUniformLocation(program_.id(), "u_exposure")),
-      uBloomStrength_(glGetUniformLocation(program_.id(), "u_bloomStrength")),
-      uOperator_(glGetUniformLocation(program_.id(), "u_operator")) {}
+      uExposure_(requireUniform(program_, "u_exposure")),
+      uBloomStrength_(requireUniform(program_, "u_bloomStrength")),
+      uOperator_(requireUniform(program_, "u_operator")) {}
 
 TexId TonemapPass::add(RenderGraph& graph, TexId hdr, TexId bloom) {
   auto scope = graph.pass("Tonemap");

@@ -20,7 +20,7 @@
 namespace {
 
 struct Options {
-  bool headless = false, stats = false, overlay = true;
+  bool headless = false, stats = false, overlay = true, glDebug = false;
   int width = 1280, height = 720;
   float exposure = 1.0f;
   std::string tonemap = "aces";
@@ -63,8 +63,12 @@ void placeModel(ew::Scene& scene, const std::string& path) {
 }
 
 int run(const std::string& command, const Options& o) {
+  ew::Tonemap op;
+  if (!ew::parseTonemap(o.tonemap, op))
+    throw std::runtime_error("unknown tonemap operator '" + o.tonemap + "' (linear, reinhard, aces)");
   ew::gl::ContextOptions co;
   co.headless = o.headless;
+  co.debug = o.glDebug;
   co.width = o.width;
   co.height = o.height;
   auto context = ew::gl::Context::create(co);
@@ -73,8 +77,7 @@ int run(const std::string& command, const Options& o) {
 
   ew::Renderer renderer(context->softwareRenderer() ? ew::gl::Profiler::Mode::CpuSync : ew::gl::Profiler::Mode::GpuQuery);
   renderer.tonemap.settings.exposure = o.exposure;
-  if (!ew::parseTonemap(o.tonemap, renderer.tonemap.settings.op))
-    throw std::runtime_error("unknown tonemap operator '" + o.tonemap + "' (linear, reinhard, aces)");
+  renderer.tonemap.settings.op = op;
   ew::Scene scene = ew::makeTestScene();
   if (!o.model.empty()) placeModel(scene, o.model);
   if (o.eye.size() == 3) scene.camera.position = {o.eye[0], o.eye[1], o.eye[2]};
@@ -145,6 +148,7 @@ int run(const std::string& command, const Options& o) {
     }
   }
   if (o.stats) printStats(renderer.graph.profiler(), o.width, o.height);
+  ew::gl::drainErrors("the end of the run");
   if (const int errors = ew::gl::debugErrorCount(); errors > 0) {
     std::fprintf(stderr, "edelweiss: %d GL errors (see the log above)\n", errors);
     return 1;
@@ -162,6 +166,7 @@ int main(int argc, char** argv) {
   app.add_option("--width", o.width, "Frame width in pixels")->check(CLI::Range(1, 16384));
   app.add_option("--height", o.height, "Frame height in pixels")->check(CLI::Range(1, 16384));
   app.add_flag("--stats", o.stats, "Print per-pass times at the end");
+  app.add_flag("--gl-debug", o.glDebug, "A GL debug context: every driver message logged, errors fail the run");
   app.add_option("--exposure", o.exposure, "Exposure multiplier before tonemapping")->check(CLI::PositiveNumber);
   app.add_option("--tonemap", o.tonemap, "Tonemap operator: linear, reinhard or aces");
   app.add_option("--model", o.model, "Show this .ewmesh in the middle of the test room");

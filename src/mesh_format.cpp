@@ -31,6 +31,14 @@ T get(const uint8_t* p) {
   return v;
 }
 
+// Normals and tangents must be unit vectors: a zero one would turn into a NaN in the shaders.
+std::string frameError(glm::vec3 normal, glm::vec3 tangent) {
+  for (const auto& [v, what] : {std::pair{normal, "normal"}, std::pair{tangent, "tangent"}})
+    if (const float l = glm::length(v); std::abs(l - 1.0f) > 1e-3f)
+      return std::string(what) + " has length " + std::to_string(l) + ", not 1";
+  return {};
+}
+
 bool finite(std::span<const float> values) {
   for (float f : values)
     if (!std::isfinite(f)) return false;
@@ -105,6 +113,12 @@ bool decodeMesh(std::span<const uint8_t> bytes, const std::string& name, MeshFil
   at += i * 4;
   if (!finite({reinterpret_cast<const float*>(f.mesh.vertices.data()), v * sizeof(Vertex) / 4}))
     return fail("a vertex holds a NaN or infinity");
+  for (uint64_t n = 0; n < v; ++n) {
+    const Vertex& x = f.mesh.vertices[n];
+    if (const std::string e = frameError(x.normal, glm::vec3(x.tangent)); !e.empty())
+      return fail("vertex " + std::to_string(n) + ": " + e);
+    if (x.tangent.w != 1.0f && x.tangent.w != -1.0f) return fail("vertex " + std::to_string(n) + ": handedness is not +1 or -1");
+  }
   for (uint64_t n = 0; n < i; ++n)
     if (f.mesh.indices[n] >= v)
       return fail("index " + std::to_string(n) + " is " + std::to_string(f.mesh.indices[n]) + ", past the " +
@@ -121,6 +135,9 @@ bool decodeMesh(std::span<const uint8_t> bytes, const std::string& name, MeshFil
     at += v * sizeof(KeyVertex);
     if (!finite({reinterpret_cast<const float*>(key.vertices.data()), v * sizeof(KeyVertex) / 4}))
       return fail("keyframe " + std::to_string(n) + " holds a NaN or infinity");
+    for (uint64_t m = 0; m < v; ++m)
+      if (const std::string e = frameError(key.vertices[m].normal, key.vertices[m].tangent); !e.empty())
+        return fail("keyframe " + std::to_string(n) + " vertex " + std::to_string(m) + ": " + e);
   }
   out = std::move(f);
   return true;

@@ -61,7 +61,7 @@ TexId RenderGraph::find(std::string_view name) const {
   return {};
 }
 
-GLuint RenderGraph::framebuffer(std::string_view label, std::initializer_list<TexId> colors, TexId depth) {
+GLuint RenderGraph::framebuffer(std::string_view label, std::span<const TexId> colors, TexId depth) {
   std::string key(label);
   for (TexId c : colors) key += "|" + entries_.at(c.index).name;
   if (depth.valid()) key += "|" + entries_.at(depth.index).name;
@@ -81,7 +81,7 @@ GLuint RenderGraph::framebuffer(std::string_view label, std::initializer_list<Te
     glNamedFramebufferDrawBuffers(fb.id(), static_cast<GLsizei>(drawBuffers.size()), drawBuffers.data());
   const GLenum status = glCheckNamedFramebufferStatus(fb.id(), GL_FRAMEBUFFER);
   if (status != GL_FRAMEBUFFER_COMPLETE)
-    throw std::runtime_error("render graph: framebuffer '" + key + "' is incomplete (0x" + std::to_string(status) + ")");
+    throw std::runtime_error("render graph: framebuffer '" + key + "' is incomplete (" + gl::hex(status) + ")");
   const GLuint id = fb.id();
   framebuffers_.emplace(std::move(key), std::move(fb));
   return id;

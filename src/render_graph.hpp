@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <map>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -51,7 +52,10 @@ public:
 
   // A complete framebuffer with these attachments (colour in MRT order); cached until one of
   // them is reallocated.
-  GLuint framebuffer(std::string_view label, std::initializer_list<TexId> colors, TexId depth = {});
+  GLuint framebuffer(std::string_view label, std::span<const TexId> colors, TexId depth = {});
+  GLuint framebuffer(std::string_view label, std::initializer_list<TexId> colors, TexId depth = {}) {
+    return framebuffer(label, std::span<const TexId>(colors.begin(), colors.size()), depth);
+  }
 
   // Brackets one pass: its debug group and its timer share the pass's name.
   class Pass {

@@ -12,11 +12,10 @@ TexId Renderer::render(const Scene& scene, const Camera& camera, int width, int 
   const GBufferOut g = gbuffer.add(graph, frame, scene.items);
   const TexId hdr = lighting.add(graph, g, shadowMap, frame);
   const BloomOut b = bloom.add(graph, hdr);
-  const TexId ldr = tonemap.add(graph, hdr, b.blurV);
-  overlay.add(graph, ldr, ui);
+  const TexId out = overlay.add(graph, tonemap.add(graph, hdr, b.blurV), ui);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   graph.profiler().collect(false);
-  return ldr;
+  return out;
 }
 
 void Renderer::present(TexId ldr, int w, int h) {

@@ -13,10 +13,10 @@ namespace ew {
 class Renderer {
 public:
   explicit Renderer(gl::Profiler::Mode timing);
-  // Renders one frame; returns Tonemap.LDR, or an invalid TexId (and draws nothing) when the
-  // size is 0 in either direction, as for a minimised window.
+  // Renders one frame; returns the image to show: Overlay.LDR with an overlay, else Tonemap.LDR.
+  // Returns an invalid TexId (and draws nothing) when the size is 0 either way (a minimised window).
   TexId render(const Scene& scene, const Camera& camera, int width, int height, const ImDrawData* overlay);
-  // Copies Tonemap.LDR to the default framebuffer (the window).
+  // Copies the image render() returned to the default framebuffer (the window).
   void present(TexId ldr, int windowWidth, int windowHeight);
 
   RenderGraph graph;

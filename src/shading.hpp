@@ -63,6 +63,18 @@ bool parseTonemap(std::string_view name, Tonemap& op);
 float srgbEncode(float linear);
 float srgbDecode(float encoded);
 
+// A case where N, L, V and H all differ, worked out by hand (tests/unit/test_shading.cpp shows the
+// arithmetic): the surface at the origin facing +y, the light at (1, 2, 0), the camera at
+// (-1, 1, 1). The CPU formula and the lighting pass are both held to these numbers.
+struct HandShadingCase {
+  glm::vec3 P{0, 0, 0}, N{0, 1, 0}, cameraPos{-1, 1, 1};
+  PointLight light{{1, 2, 0}, {1.0f, 0.9f, 0.8f}, 5.0f, {1.0f, 0.1f, 0.05f}};
+  glm::vec3 albedo{0.5f, 0.4f, 0.3f}, ambient{0.02f, 0.03f, 0.04f};
+  float specular = 0.8f, shininess = 16.0f;
+  glm::vec3 lit{2.3457226f, 1.8410162f, 1.3950063f};  // shadow = 1
+  glm::vec3 half{1.1778613f, 0.9265081f, 0.7035032f};  // shadow = 0.5
+};
+
 glm::vec3 shadePoint(glm::vec3 P, glm::vec3 N, glm::vec3 albedo, float specular, float shininess,
                      glm::vec3 cameraPos, const PointLight& light, glm::vec3 ambient, float shadow);
 

@@ -41,6 +41,8 @@ add_executable(gl_tests
   gl/test_tonemap.cpp
   gl/test_frame.cpp
   gl/test_shader_errors.cpp
+  gl/test_context.cpp
+  gl/test_gbuffer.cpp
 )
 target_compile_definitions(gl_tests PRIVATE
   EDELWEISS_TEST_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders"
@@ -53,8 +55,19 @@ gtest_discover_tests(gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "EGL_P
 add_test(NAME cli.frame_writes_png
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:edelweiss> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_frame.png
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_frame.cmake)
-add_test(NAME cli.rejects_bad_tonemap COMMAND edelweiss --headless --tonemap nonsense frame)
-set_tests_properties(cli.rejects_bad_tonemap PROPERTIES WILL_FAIL TRUE)
+# Bad input: each gives one message naming what is wrong, and a non-zero exit.
+function(cli_fails name expect)
+  cmake_parse_arguments(F "" "ENV" "ARGS" ${ARGN})
+  add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:edelweiss> "-DARGS=${F_ARGS}" "-DEXPECT=${expect}"
+           "-DENV=${F_ENV}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_fails.cmake)
+endfunction()
+cli_fails(rejects_bad_tonemap "unknown tonemap operator 'nonsense' \\(linear, reinhard, aces\\)"
+          ARGS --headless --tonemap nonsense frame)
+cli_fails(rejects_bad_width "--width: Value 0 not in range 1 to 16384" ARGS --headless --width 0 frame)
+cli_fails(names_a_missing_output_directory "edelweiss: /nonexistent-edelweiss/x.png: the directory /nonexistent-edelweiss does not exist"
+          ARGS --headless --width 32 --height 18 frame --out /nonexistent-edelweiss/x.png)
+cli_fails(names_a_missing_shader "cannot read shader file '[a-z/]+\\.vert' \\(shader root /nonexistent-edelweiss\\)"
+          ENV EDELWEISS_SHADERS=/nonexistent-edelweiss ARGS --headless --width 32 --height 18 frame)
 find_program(XVFB_RUN xvfb-run)
 if(XVFB_RUN)
   add_test(NAME cli.window_matches_headless

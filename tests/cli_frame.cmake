@@ -1,6 +1,6 @@
 # `edelweiss frame` writes a PNG of the asked size and leaves no temporary file behind.
 file(REMOVE "${OUT}")
-execute_process(COMMAND "${EXE}" --headless --width 320 --height 180 --stats frame --out "${OUT}"
+execute_process(COMMAND "${EXE}" --headless --gl-debug --width 320 --height 180 --stats frame --out "${OUT}"
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "edelweiss frame failed (${rc}):\n${out}\n${err}")

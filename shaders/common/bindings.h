@@ -26,6 +26,10 @@
 #define ATTR_OVERLAY_COLOR 2
 #define TEX_OVERLAY_FONT 0
 
+// GBuffer.Specular's green channel holds shininess / SHININESS_SCALE in 8 bits, so every integer
+// exponent from 1 to 255 is stored exactly.
+#define SHININESS_SCALE 255.0
+
 // Tonemap operators (TonemapSettings::Operator).
 #define TONEMAP_LINEAR 0
 #define TONEMAP_REINHARD 1

@@ -46,7 +46,7 @@ EGLDisplay hardwareDeviceDisplay(const char* clientExts) {
 }
 }  // namespace
 
-void Context::createEgl(bool preferDevice) {
+void Context::createEgl(bool preferDevice, bool debug) {
   // Only the EXT entry points: epoxy's core eglGetPlatformDisplay needs a display to exist first.
   const char* clientExts = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
   if (!hasExtension(clientExts, "EGL_EXT_platform_base"))
@@ -62,7 +62,7 @@ void Context::createEgl(bool preferDevice) {
   }
   EGLint major = 0, minor = 0;
   if (display == EGL_NO_DISPLAY || !eglInitialize(display, &major, &minor))
-    throw ContextError("EGL: eglInitialize failed (error 0x" + std::to_string(eglGetError()) + ")");
+    throw ContextError("EGL: eglInitialize failed (error " + hex(static_cast<unsigned>(eglGetError())) + ")");
   eglDisplay_ = display;
   if (!eglBindAPI(EGL_OPENGL_API)) throw ContextError("EGL: desktop OpenGL is not supported");
 
@@ -78,7 +78,7 @@ void Context::createEgl(bool preferDevice) {
 
   const EGLint contextAttribs[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
                                    EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
-                                   EGL_CONTEXT_OPENGL_DEBUG, EGL_TRUE, EGL_NONE};
+                                   EGL_CONTEXT_OPENGL_DEBUG, debug ? EGL_TRUE : EGL_FALSE, EGL_NONE};
   EGLContext ctx = eglCreateContext(display, config, EGL_NO_CONTEXT, contextAttribs);
   if (ctx == EGL_NO_CONTEXT) throw ContextError("EGL: no OpenGL 4.5 core context on this driver");
   eglContext_ = ctx;
@@ -108,11 +108,11 @@ void Context::createWindow(const ContextOptions& o) {
 std::unique_ptr<Context> Context::create(const ContextOptions& o) {
   std::unique_ptr<Context> c(new Context());
   if (o.headless || !displayAvailable())
-    c->createEgl(true);
+    c->createEgl(true, o.debug);
   else
     c->createWindow(o);
-  if (epoxy_gl_version() < 45) throw ContextError("OpenGL 4.5 is required, the driver gives " +
-                                                  std::to_string(epoxy_gl_version() / 10.0));
+  if (const int v = epoxy_gl_version(); v < 45)
+    throw ContextError("OpenGL 4.5 is required, the driver gives " + std::to_string(v / 10) + "." + std::to_string(v % 10));
   if (o.debug) installDebugCallback();
   return c;
 }
@@ -133,6 +133,12 @@ Context::~Context() {
 }
 
 std::string Context::renderer() const { return reinterpret_cast<const char*>(glGetString(GL_RENDERER)); }
+
+bool Context::debug() const {
+  GLint flags = 0;
+  glGetIntegerv(GL_CONTEXT_FLAGS, &flags);
+  return (flags & GL_CONTEXT_FLAG_DEBUG_BIT) != 0;
+}
 
 bool Context::softwareRenderer() const {
   const std::string r = renderer();

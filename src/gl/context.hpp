@@ -18,6 +18,8 @@ struct ContextOptions {
   bool headless = false;  // no window even when a display exists
   int width = 1280, height = 720;
   std::string title = "Edelweiss";
+  // A debug context with a synchronous KHR_debug callback that logs and counts every error (tests,
+  // and --gl-debug); off, the driver skips that work (the benchmark, the plain program).
   bool debug = true;
 };
 
@@ -32,6 +34,7 @@ public:
   GLFWwindow* window() const { return window_; }  // null when headless
   const std::string& platform() const { return platform_; }
   std::string renderer() const;  // GL_RENDERER
+  bool debug() const;             // GL_CONTEXT_FLAG_DEBUG_BIT is set
   bool softwareRenderer() const;  // llvmpipe, softpipe and their kin: timer queries lie there
 
   void framebufferSize(int& width, int& height) const;
@@ -40,7 +43,7 @@ public:
 
 private:
   Context() = default;
-  void createEgl(bool preferDevice);
+  void createEgl(bool preferDevice, bool debug);
   void createWindow(const ContextOptions& options);
 
   GLFWwindow* window_ = nullptr;

@@ -21,6 +21,12 @@ void label(GLenum identifier, GLuint id, std::string_view name) {
   glObjectLabel(identifier, id, static_cast<GLsizei>(name.size()), name.data());
 }
 
+std::string hex(unsigned value) {
+  char text[16];
+  std::snprintf(text, sizeof text, "0x%04x", value);
+  return text;
+}
+
 Buffer createBuffer(std::string_view name) {
   GLuint id = 0;
   glCreateBuffers(1, &id);

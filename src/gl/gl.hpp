@@ -68,6 +68,9 @@ Query createQuery(GLenum target, std::string_view label);
 
 void label(GLenum identifier, GLuint id, std::string_view name);
 
+// "0x8cd6": how GL and EGL enums and error codes are written in their specifications.
+std::string hex(unsigned value);
+
 // glPushDebugGroup / glPopDebugGroup for one scope.
 class DebugGroup {
 public:

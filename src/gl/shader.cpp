@@ -154,4 +154,15 @@ gl::Program buildProgram(std::string_view label, const std::vector<ShaderStage>&
   return program;
 }
 
+GLint requireUniform(const gl::Program& program, std::string_view name) {
+  const std::string n(name);
+  const GLint location = glGetUniformLocation(program.id(), n.c_str());
+  if (location < 0) {
+    char label[128] = {};
+    glGetObjectLabel(GL_PROGRAM, program.id(), sizeof label, nullptr, label);
+    throw ShaderError("program '" + std::string(label) + "' has no active uniform '" + n + "'");
+  }
+  return location;
+}
+
 }  // namespace ew

@@ -45,4 +45,9 @@ struct ShaderStage {
 gl::Program buildProgram(std::string_view label, const std::vector<ShaderStage>& stages,
                          const std::string& defines = {});
 
+// The location of a uniform the caller sets; throws ShaderError naming the program (by its label)
+// and the uniform when the program has no such active uniform: misspelt, or unused and optimised
+// away, either way the value the pass sets would go nowhere.
+GLint requireUniform(const gl::Program& program, std::string_view name);
+
 }  // namespace ew

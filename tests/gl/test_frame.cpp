@@ -3,6 +3,7 @@
 #include <OpenImageIO/imageio.h>
 #include <glm/gtc/packing.hpp>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <optional>
@@ -109,7 +110,7 @@ TEST_F(Frame, GeometryPassMatchesACpuRayCast) {
         ASSERT_NEAR(normal[i * 4 + c], h.normal[c], 1e-3f) << "normal at " << px.x << "," << px.y;
       }
       ASSERT_NEAR(spec[i * 4], unorm(m.specular, 8), 1.01f / 255.0f) << "specular at " << px.x << "," << px.y;
-      ASSERT_NEAR(spec[i * 4 + 1], unorm(m.shininess / 256.0f, 8), 1.01f / 255.0f) << "shininess at " << px.x << "," << px.y;
+      ASSERT_NEAR(spec[i * 4 + 1], unorm(m.shininess / float(SHININESS_SCALE), 8), 1.01f / 255.0f) << "shininess at " << px.x << "," << px.y;
       ASSERT_NEAR(depth[i], clip.z / clip.w * 0.5f + 0.5f, 2e-6f) << "depth at " << px.x << "," << px.y;
       items.insert(h.item);
       ++checked;
@@ -144,7 +145,7 @@ TEST_F(Frame, LitAndShadowedWhereTheGeometrySays) {
         glm::vec3 a = reference.albedo(h);
         for (int c = 0; c < 3; ++c) a[c] = unormStep(a[c], 10, side);  // a higher shininess lowers the term
         range[side] = shadePoint(h.position, glm::normalize(n), a, unormStep(m.specular, 8, side),
-                                 std::max(unormStep(m.shininess / 256.0f, 8, 1 - side) * 256.0f, 1.0f), f.cameraPos,
+                                 std::max(unormStep(m.shininess / float(SHININESS_SCALE), 8, 1 - side) * float(SHININESS_SCALE), 1.0f), f.cameraPos,
                                  f.light, f.ambient, shadow);
       }
       for (int c = 0; c < 3; ++c) {
@@ -210,7 +211,7 @@ TEST_F(Frame, ShadowLookupMatchesTheCpuPcf) {
       }
       if (ambiguous) continue;
       const glm::vec3 expected = shadePoint(P, N, glm::vec3(albedo[i * 4], albedo[i * 4 + 1], albedo[i * 4 + 2]), spec[i * 4],
-                                            std::max(spec[i * 4 + 1] * 256.0f, 1.0f), f.cameraPos, f.light, f.ambient, shadow);
+                                            std::max(spec[i * 4 + 1] * float(SHININESS_SCALE), 1.0f), f.cameraPos, f.light, f.ambient, shadow);
       for (int ch = 0; ch < 3; ++ch)
         ASSERT_TRUE(test::near(hdr[i * 4 + ch], expected[ch], 2e-3f, 1e-4f)) << "pixel " << x << "," << y << " (CPU PCF " << shadow << ")";
       ++checked;
@@ -308,7 +309,11 @@ TEST_F(Frame, OverlayDrawsOverTheFrameAndEveryPassIsTimed) {
   const Image8 plain = readbackLDR(renderer.graph, renderer.render(scene, scene.camera, W, H, nullptr));
   Ui ui(nullptr);
   UiInfo info{"test", "Label", 1.0f, "renderer", "platform", &renderer.graph.profiler()};
-  const Image8 withText = readbackLDR(renderer.graph, renderer.render(scene, scene.camera, W, H, ui.build(info, W, H, 0.016f)));
+  const TexId shown = renderer.render(scene, scene.camera, W, H, ui.build(info, W, H, 0.016f));
+  ASSERT_EQ(renderer.graph.name(shown), "Overlay.LDR");
+  const Image8 withText = readbackLDR(renderer.graph, shown);
+  EXPECT_EQ(readbackLDR(renderer.graph, renderer.graph.find("Tonemap.LDR")).rgba, plain.rgba)
+      << "Tonemap.LDR is the frame without the overlay: the overlay writes its own image";
   size_t changedTopLeft = 0, changedTopRight = 0;
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
@@ -357,17 +362,22 @@ TEST_F(Frame, ExrHoldsTheLinearHdrFrame) {
 namespace ew {
 namespace {
 
-// The timestamp-query path (used on GPUs) runs here too; llvmpipe's figures under-report, so
-// only completeness is checked: every pass collected, every frame counted, no negative time.
+// The timestamp-query path (used on GPUs) runs here too. llvmpipe's figures under-report (its
+// threads run outside the query), so what is checked is what holds on any driver: every pass of
+// every frame is collected, each took some time, and no pass took longer than the whole loop did
+// on the CPU's clock (which a wrapped or swapped pair of timestamps would).
 TEST_F(Frame, TimestampQueriesCollectEveryPass) {
   Renderer gpuTimed(gl::Profiler::Mode::GpuQuery);
+  const auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < 3; ++i) gpuTimed.render(scene, scene.camera, W, H, nullptr);
   gpuTimed.graph.profiler().collect(true);
+  const double wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   const auto& p = gpuTimed.graph.profiler();
   EXPECT_EQ(p.passes(), (std::vector<std::string>{"Shadow", "GBuffer", "Lighting", "Bloom", "Tonemap"}));
   for (const auto& pass : p.passes()) {
     EXPECT_EQ(p.figure(pass).samples, 3) << pass;
-    EXPECT_GE(p.figure(pass).lastMs, 0.0) << pass;
+    EXPECT_GT(p.figure(pass).lastMs, 0.0) << pass;
+    EXPECT_LT(p.figure(pass).meanMs, wallMs) << pass;
   }
 }
 

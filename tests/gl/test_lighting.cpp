@@ -20,7 +20,7 @@ protected:
     graph.setFrameSize(W, H);
     for (const auto& c : kGBufferChannels) {
       const TexId t = graph.texture(c.name, {c.format, SizeRule::Full});
-      (c.slot == 0 ? g.albedo : c.slot == 1 ? g.normal : c.slot == 2 ? g.specular : g.depth) = t;
+      g.channel(c.name) = t;
     }
     std::mt19937 rng(42);
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
@@ -79,7 +79,7 @@ protected:
     const glm::vec3 P = position(x, y);
     const glm::vec3 N = glm::normalize(glm::vec3(normal[i * 4], normal[i * 4 + 1], normal[i * 4 + 2]));
     const glm::vec3 A(albedo[i * 4], albedo[i * 4 + 1], albedo[i * 4 + 2]);
-    return shadePoint(P, N, A, spec[i * 4], std::max(spec[i * 4 + 1] * 256.0f, 1.0f), frame.cameraPos, frame.light,
+    return shadePoint(P, N, A, spec[i * 4], std::max(spec[i * 4 + 1] * float(SHININESS_SCALE), 1.0f), frame.cameraPos, frame.light,
                       frame.ambient, shadow);
   }
 
@@ -132,6 +132,42 @@ TEST_F(Lighting, EmptyTexelsStayBlack) {
   light(1.0f);
   for (int i = 0; i < W * H; ++i)
     for (int c = 0; c < 3; ++c) EXPECT_EQ(hdr[i * 4 + c], 0.0f);
+}
+
+// The hand-computed case of HandShadingCase (N, L, V and H all differ) through the pass: a 1x1
+// G-buffer whose pixel sees the origin from the case's camera.
+class LightingHand : public test::GlTest {};
+
+TEST_F(LightingHand, MatchesTheHandComputedValues) {
+  const HandShadingCase k;
+  RenderGraph graph(gl::Profiler::Mode::CpuSync);
+  graph.setFrameSize(1, 1);
+  GBufferOut g;
+  for (const auto& c : kGBufferChannels) g.channel(c.name) = graph.texture(c.name, {c.format, SizeRule::Full});
+  FrameInputs frame;
+  frame.width = frame.height = 1;
+  frame.cameraPos = k.cameraPos;
+  frame.view = glm::lookAt(k.cameraPos, k.P, glm::vec3(0, 1, 0));
+  frame.proj = glm::perspective(glm::radians(40.0f), 1.0f, 0.1f, 20.0f);
+  frame.viewProj = frame.proj * frame.view;
+  frame.invViewProj = glm::inverse(frame.viewProj);
+  frame.light = k.light;
+  frame.ambient = k.ambient;
+  frame.lightView = fitShadowFrustum(k.light, {}, {{-5, -1, -5}, {5, 5, 5}});
+  const glm::vec4 clip = frame.viewProj * glm::vec4(k.P, 1.0f);
+  graph.upload(g.albedo, {k.albedo.x, k.albedo.y, k.albedo.z, 1.0f});
+  graph.upload(g.normal, {k.N.x, k.N.y, k.N.z, 0.0f});
+  graph.upload(g.specular, {k.specular, k.shininess / float(SHININESS_SCALE), 0.0f, 0.0f});
+  graph.upload(g.depth, {clip.z / clip.w * 0.5f + 0.5f});
+  for (const auto& [map, expected] : {std::pair{1.0f, k.lit}, std::pair{0.0f, k.ambient * k.albedo}}) {
+    const TexId shadow = graph.texture("Shadow.Depth", {GL_DEPTH_COMPONENT32F, SizeRule::Fixed, 4, 4});
+    graph.upload(shadow, std::vector<float>(16, map));
+    LightingPass pass;
+    pass.settings.normalOffset = 0.0f;
+    const auto hdr = graph.readRGBA(pass.add(graph, g, shadow, frame));
+    // Albedo is stored in 10 bits (about 1e-3 relative), the result in half floats (5e-4).
+    for (int c = 0; c < 3; ++c) EXPECT_TRUE(test::near(hdr[c], expected[c], 2e-3f)) << "shadow map " << map << " channel " << c;
+  }
 }
 
 }  // namespace

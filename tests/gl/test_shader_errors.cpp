@@ -2,6 +2,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "gl/shader.hpp"
 #include "gl_test.hpp"
@@ -9,16 +10,37 @@
 namespace ew {
 namespace {
 
+// Sets an environment variable for one scope and puts back what was there (or its absence).
+class ScopedEnv {
+public:
+  ScopedEnv(const char* name, const std::string& value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old;
+    setenv(name, value.c_str(), 1);
+  }
+  ~ScopedEnv() {
+    if (old_)
+      setenv(name_, old_->c_str(), 1);
+    else
+      unsetenv(name_);
+  }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+private:
+  const char* name_;
+  std::optional<std::string> old_;
+};
+
 class ShaderErrors : public test::GlTest {
 protected:
   void SetUp() override {
     test::GlTest::SetUp();
     dir = std::filesystem::temp_directory_path() / ("edelweiss-shaders-" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir / "inc");
-    setenv("EDELWEISS_SHADERS", dir.c_str(), 1);
+    root.emplace("EDELWEISS_SHADERS", dir.string());
   }
   void TearDown() override {
-    unsetenv("EDELWEISS_SHADERS");
+    root.reset();  // as it was: later tests in this process read their shaders from there
     std::filesystem::remove_all(dir);
     test::GlTest::TearDown();
   }
@@ -33,6 +55,7 @@ protected:
     return "";
   }
   std::filesystem::path dir;
+  std::optional<ScopedEnv> root;
 };
 
 TEST_F(ShaderErrors, CompileErrorNamesTheIncludedFileAndLine) {
@@ -60,6 +83,32 @@ TEST_F(ShaderErrors, LinkErrorNamesTheProgramAndFiles) {
 TEST_F(ShaderErrors, MissingFileIsNamed) {
   const std::string e = errorOf({{GL_FRAGMENT_SHADER, "nowhere.frag"}});
   EXPECT_NE(e.find("cannot read shader file 'nowhere.frag'"), std::string::npos) << e;
+}
+
+TEST_F(ShaderErrors, AMissingUniformIsAnErrorNamingIt) {
+  write("u.frag", "#version 450 core\nuniform float u_used;\nuniform float u_unused;\nout vec4 o;\nvoid main() { o = vec4(u_used); }\n");
+  const gl::Program p = buildProgram("Test.Uniforms", {{GL_FRAGMENT_SHADER, "u.frag"}});
+  EXPECT_GE(requireUniform(p, "u_used"), 0);
+  for (const char* name : {"u_unused", "u_misspelt"}) {
+    try {
+      requireUniform(p, name);
+      ADD_FAILURE() << name << " should be an error";
+    } catch (const ShaderError& e) {
+      EXPECT_EQ(std::string(e.what()), "program 'Test.Uniforms' has no active uniform '" + std::string(name) + "'");
+    }
+  }
+}
+
+TEST(ScopedEnv, RestoresTheValueOrItsAbsence) {
+  setenv("EDELWEISS_TEST_VARIABLE", "before", 1);
+  {
+    ScopedEnv e("EDELWEISS_TEST_VARIABLE", "during");
+    EXPECT_STREQ(std::getenv("EDELWEISS_TEST_VARIABLE"), "during");
+  }
+  EXPECT_STREQ(std::getenv("EDELWEISS_TEST_VARIABLE"), "before");
+  unsetenv("EDELWEISS_TEST_VARIABLE");
+  { ScopedEnv e("EDELWEISS_TEST_VARIABLE", "during"); }
+  EXPECT_EQ(std::getenv("EDELWEISS_TEST_VARIABLE"), nullptr);
 }
 
 }  // namespace

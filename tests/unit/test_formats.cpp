@@ -107,6 +107,24 @@ TEST(MeshFormat, RejectsCraftedContent) {
   reseal(b);
   EXPECT_EQ(meshError(b), "m.ewmesh: a vertex holds a NaN or infinity");
 
+  b = good;  // vertex 3's normal made zero: the shaders would turn it into a NaN
+  const float zeros[3] = {0, 0, 0};
+  std::memcpy(b.data() + 40 + 48 * 3 + 12, zeros, 12);
+  reseal(b);
+  EXPECT_EQ(meshError(b), "m.ewmesh: vertex 3: normal has length 0.000000, not 1");
+  b = good;
+  const float handedness = 0.5f;
+  std::memcpy(b.data() + 40 + 48 * 7 + 36, &handedness, 4);
+  reseal(b);
+  EXPECT_EQ(meshError(b), "m.ewmesh: vertex 7: handedness is not +1 or -1");
+  b = good;  // keyframe 1, vertex 2: its tangent doubled
+  float tangent[3];
+  std::memcpy(tangent, b.data() + keys + (4 + 24 * 36) + 4 + 36 * 2 + 24, 12);
+  for (float& t : tangent) t *= 2.0f;
+  std::memcpy(b.data() + keys + (4 + 24 * 36) + 4 + 36 * 2 + 24, tangent, 12);
+  reseal(b);
+  EXPECT_EQ(meshError(b), "m.ewmesh: keyframe 1 vertex 2: tangent has length 2.000000, not 1");
+
   b = good;
   const float earlier = -1.0f;
   std::memcpy(b.data() + keys + 4 + 24 * 36, &earlier, 4);  // second keyframe's time

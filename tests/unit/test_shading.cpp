@@ -174,5 +174,23 @@ TEST(BlinnPhong, LightStraightAbove) {
   EXPECT_EQ(away, glm::vec3(0.0f));
 }
 
+// N, L, V and H all different. By hand:
+//   L = (1, 2, 0) / sqrt 5 = (0.447214, 0.894427, 0),  d = sqrt 5 = 2.236068
+//   V = (-1, 1, 1) / sqrt 3 = (-0.577350, 0.577350, 0.577350)
+//   L + V = (-0.130137, 1.471777, 0.577350), |L + V| = 1.586324, so N.H = 1.471777 / 1.586324 = 0.927796
+//   N.L = 0.894427,  attenuation = 1 / (1 + 0.1 d + 0.05 d^2) = 1 / 1.473607 = 0.678607
+//   specular term = 0.8 * 0.927796^16 = 0.8 * 0.301467 = 0.241174
+//   red = 0.02 * 0.5 + (0.5 * 0.894427 + 0.241174) * 1.0 * 5 * 0.678607 = 0.01 + 0.688388 * 3.393035 = 2.345723
+//   green = 0.03 * 0.4 + (0.4 * 0.894427 + 0.241174) * 0.9 * 3.393035 = 1.841016
+//   blue = 0.04 * 0.3 + (0.3 * 0.894427 + 0.241174) * 0.8 * 3.393035 = 1.395006
+TEST(BlinnPhong, NLVAndHAllDiffer) {
+  const HandShadingCase k;
+  for (const auto& [shadow, expected] : {std::pair{1.0f, k.lit}, std::pair{0.5f, k.half}}) {
+    const glm::vec3 c = shadePoint(k.P, k.N, k.albedo, k.specular, k.shininess, k.cameraPos, k.light, k.ambient, shadow);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(c[i], expected[i], 2e-6f * expected[i]) << "shadow " << shadow << " channel " << i;
+  }
+  EXPECT_NEAR(k.lit.x, 0.01f + (0.5f * 0.894427f + 0.241174f) * 5.0f * 0.678607f, 2e-5f);
+}
+
 }  // namespace
 }  // namespace ew
