@@ -30,6 +30,15 @@ struct Options {
   double seconds = 0;
 };
 
+// The shadow frustum the fit gave, and what one texel of the map covers on the floor below the light.
+void printShadowFit(const ew::LightView& v, int size, float floorDepth) {
+  std::printf("shadow map %dx%d: frustum tangents x %.3f..%.3f, z %.3f..%.3f, depth %.3f..%.3f m; "
+              "a texel on the floor below the light is %.1f x %.1f mm\n",
+              size, size, v.left, v.right, -v.top, -v.bottom, v.nearZ, v.farZ,
+              1000.0f * (v.right - v.left) * floorDepth / static_cast<float>(size),
+              1000.0f * (v.top - v.bottom) * floorDepth / static_cast<float>(size));
+}
+
 void printStats(const ew::gl::Profiler& p, int width, int height) {
   std::printf("per-pass times at %dx%d (%s, mean of %d frames):\n", width, height, p.modeName(),
               p.passes().empty() ? 0 : p.figure(p.passes().front()).samples);
@@ -147,7 +156,11 @@ int run(const std::string& command, const Options& o) {
       context->swapBuffers();
     }
   }
-  if (o.stats) printStats(renderer.graph.profiler(), o.width, o.height);
+  if (o.stats) {
+    printStats(renderer.graph.profiler(), o.width, o.height);
+    printShadowFit(ew::makeFrameInputs(scene, scene.camera, o.width, o.height).lightView, renderer.shadow.settings.size,
+                   scene.light.position.y - scene.room.min.y);
+  }
   ew::gl::drainErrors("the end of the run");
   if (const int errors = ew::gl::debugErrorCount(); errors > 0) {
     std::fprintf(stderr, "edelweiss: %d GL errors (see the log above)\n", errors);

@@ -2,6 +2,7 @@
 
 #include <glm/gtc/constants.hpp>
 
+#include <algorithm>
 #include <array>
 #include <string>
 
@@ -42,16 +43,36 @@ void computeTangents(MeshData& mesh) {
   }
 }
 
+Aabb computeAabb(const std::vector<Vertex>& vertices) {
+  if (vertices.empty()) return {};
+  Aabb b{vertices[0].position, vertices[0].position};
+  for (const auto& v : vertices) {
+    b.min = glm::min(b.min, v.position);
+    b.max = glm::max(b.max, v.position);
+  }
+  return b;
+}
+
 BoundingSphere computeBoundingSphere(const std::vector<Vertex>& vertices) {
   if (vertices.empty()) return {};
-  glm::vec3 lo = vertices[0].position, hi = lo;
-  for (const auto& v : vertices) {
-    lo = glm::min(lo, v.position);
-    hi = glm::max(hi, v.position);
-  }
-  BoundingSphere s{(lo + hi) * 0.5f, 0.0f};
+  const Aabb b = computeAabb(vertices);
+  BoundingSphere s{(b.min + b.max) * 0.5f, 0.0f};
   for (const auto& v : vertices) s.radius = std::max(s.radius, glm::distance(s.center, v.position));
   return s;
+}
+
+BoundingSphere placeBounds(const BoundingSphere& b, const Aabb& box, const glm::mat4& model) {
+  const glm::mat3 m(model);
+  const glm::vec3 half = (box.max - box.min) * 0.5f;
+  BoundingSphere placed{glm::vec3(model * glm::vec4((box.min + box.max) * 0.5f, 1.0f)), 0.0f};
+  for (int i = 0; i < 8; ++i)  // every corner: the matrix may shear
+    placed.radius = std::max(placed.radius, glm::length(m * (half * glm::vec3(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1))));
+  // The largest column length is the largest stretch only without shear (orthogonal columns).
+  const float l[3] = {glm::length(m[0]), glm::length(m[1]), glm::length(m[2])};
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(glm::dot(m[i], m[(i + 1) % 3])) > 1e-4f * l[i] * l[(i + 1) % 3]) return placed;
+  const BoundingSphere scaled{glm::vec3(model * glm::vec4(b.center, 1.0f)), b.radius * std::max({l[0], l[1], l[2]})};
+  return placed.radius < scaled.radius ? placed : scaled;
 }
 
 MeshData makeBox(glm::vec3 h, bool inward) {
@@ -110,7 +131,8 @@ GpuMesh::GpuMesh(const MeshData& data, std::string_view name)
       vertices_(gl::createBuffer(std::string(name) + ".Vertices")),
       indices_(gl::createBuffer(std::string(name) + ".Indices")),
       indexCount_(static_cast<GLsizei>(data.indices.size())),
-      bounds_(computeBoundingSphere(data.vertices)) {
+      bounds_(computeBoundingSphere(data.vertices)),
+      box_(computeAabb(data.vertices)) {
   glNamedBufferStorage(vertices_.id(), static_cast<GLsizeiptr>(data.vertices.size() * sizeof(Vertex)), data.vertices.data(), 0);
   glNamedBufferStorage(indices_.id(), static_cast<GLsizeiptr>(data.indices.size() * sizeof(uint32_t)), data.indices.data(), 0);
   glVertexArrayVertexBuffer(vao_.id(), 0, vertices_.id(), 0, sizeof(Vertex));

@@ -31,6 +31,11 @@ struct MeshData {
 // unit vector orthogonal to the normal.
 void computeTangents(MeshData& mesh);
 BoundingSphere computeBoundingSphere(const std::vector<Vertex>& vertices);
+Aabb computeAabb(const std::vector<Vertex>& vertices);
+// A sphere holding a mesh (its own sphere and box given) placed by `model`: the smaller of the
+// mesh's sphere scaled by the largest axis (tight for uniform scale) and the placed box's
+// circumsphere (tight for a stretched one: a pillar is a cube scaled 0.6 x 3 x 0.6).
+BoundingSphere placeBounds(const BoundingSphere& sphere, const Aabb& box, const glm::mat4& model);
 
 // An axis-aligned box centred on the origin; `inward` turns the faces to the inside (a room).
 // uv is in metres on each face, so materials tile at the same scale everywhere.
@@ -42,6 +47,7 @@ public:
   GpuMesh(const MeshData& data, std::string_view name);
   void draw() const;
   const BoundingSphere& bounds() const { return bounds_; }
+  const Aabb& box() const { return box_; }
   GLsizei indexCount() const { return indexCount_; }
 
 private:
@@ -49,6 +55,7 @@ private:
   gl::Buffer vertices_, indices_;
   GLsizei indexCount_ = 0;
   BoundingSphere bounds_;
+  Aabb box_;
 };
 
 }  // namespace ew

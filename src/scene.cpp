@@ -10,10 +10,7 @@ glm::mat4 Camera::view() const { return glm::lookAt(position, target, glm::vec3(
 glm::mat4 Camera::proj(float aspect) const { return glm::perspective(fovY, aspect, nearZ, farZ); }
 
 BoundingSphere worldBounds(const DrawItem& item) {
-  const BoundingSphere& b = item.mesh->bounds();
-  const glm::mat3 m(item.model);
-  const float scale = std::max({glm::length(m[0]), glm::length(m[1]), glm::length(m[2])});
-  return {glm::vec3(item.model * glm::vec4(b.center, 1.0f)), b.radius * scale};
+  return placeBounds(item.mesh->bounds(), item.mesh->box(), item.model);
 }
 
 std::vector<BoundingSphere> Scene::shadowCasters() const {

@@ -78,14 +78,14 @@ protected:
   Renderer renderer{gl::Profiler::Mode::CpuSync};
 };
 
-float unorm(float v, int bits) {
-  const float steps = static_cast<float>((1 << bits) - 1);
-  return std::round(std::clamp(v, 0.0f, 1.0f) * steps) / steps;
-}
 // The step below (up = 0) or above (up = 1) v in a normalised integer of `bits` bits.
 float unormStep(float v, int bits, int up) {
   const float steps = static_cast<float>((1 << bits) - 1), x = std::clamp(v, 0.0f, 1.0f) * steps;
   return (up ? std::ceil(x) : std::floor(x)) / steps;
+}
+// GL's rule for storing v in a normalised integer: one of the two nearest steps.
+bool oneOfTheNearestSteps(float stored, float v, int bits) {
+  return std::abs(stored - unormStep(v, bits, 0)) < 1e-6f || std::abs(stored - unormStep(v, bits, 1)) < 1e-6f;
 }
 float half(float v) { return glm::unpackHalf1x16(glm::packHalf1x16(v)); }
 
@@ -106,11 +106,11 @@ TEST_F(Frame, GeometryPassMatchesACpuRayCast) {
       const Material& m = reference.material(h);
       const glm::vec4 clip = f.viewProj * glm::vec4(h.position, 1.0f);
       for (int c = 0; c < 3; ++c) {
-        ASSERT_NEAR(albedo[i * 4 + c], unorm(a[c], 10), 1.01f / 1023.0f) << "albedo at " << px.x << "," << px.y;
+        ASSERT_TRUE(oneOfTheNearestSteps(albedo[i * 4 + c], a[c], 10)) << "albedo " << albedo[i * 4 + c] << " for " << a[c] << " at " << px.x << "," << px.y;
         ASSERT_NEAR(normal[i * 4 + c], h.normal[c], 1e-3f) << "normal at " << px.x << "," << px.y;
       }
-      ASSERT_NEAR(spec[i * 4], unorm(m.specular, 8), 1.01f / 255.0f) << "specular at " << px.x << "," << px.y;
-      ASSERT_NEAR(spec[i * 4 + 1], unorm(m.shininess / float(SHININESS_SCALE), 8), 1.01f / 255.0f) << "shininess at " << px.x << "," << px.y;
+      ASSERT_TRUE(oneOfTheNearestSteps(spec[i * 4], m.specular, 8)) << "specular at " << px.x << "," << px.y;
+      ASSERT_TRUE(oneOfTheNearestSteps(spec[i * 4 + 1], m.shininess / float(SHININESS_SCALE), 8)) << "shininess at " << px.x << "," << px.y;
       ASSERT_NEAR(depth[i], clip.z / clip.w * 0.5f + 0.5f, 2e-6f) << "depth at " << px.x << "," << px.y;
       items.insert(h.item);
       ++checked;

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "mesh.hpp"
 
 namespace ew {
@@ -64,6 +66,40 @@ TEST(BoundingSphere, HoldsEveryVertex) {
   const BoundingSphere s = computeBoundingSphere(box.vertices);
   for (const Vertex& v : box.vertices) EXPECT_LE(glm::distance(v.position, s.center), s.radius + 1e-5f);
   EXPECT_NEAR(s.radius, std::sqrt(1.0f + 4.0f + 9.0f), 1e-5f);
+}
+
+}  // namespace
+}  // namespace ew
+
+namespace ew {
+namespace {
+
+// The placed sphere holds every placed vertex, whatever the matrix (uniform or stretched scale,
+// rotation, shear), and takes the tighter of its two candidates.
+TEST(BoundingSphere, PlacedByAnyMatrixHoldsTheMesh) {
+  for (const MeshData& mesh : {makeBox({0.5f, 0.5f, 0.5f}), makeSphere(0.5f, 24, 12)}) {
+    const BoundingSphere local = computeBoundingSphere(mesh.vertices);
+    const Aabb box = computeAabb(mesh.vertices);
+    glm::mat4 shear(1.0f);
+    shear[1][0] = 0.7f;  // x += 0.7 y
+    const glm::mat4 rotate = glm::rotate(glm::mat4(1.0f), 0.6f, glm::normalize(glm::vec3(1, 2, 3)));
+    for (const glm::mat4& model : {glm::scale(glm::mat4(1.0f), glm::vec3(0.6f, 3.0f, 0.6f)),
+                                   glm::translate(rotate, glm::vec3(1, 2, 3)) * glm::scale(glm::mat4(1.0f), glm::vec3(2.0f)),
+                                   rotate * shear}) {
+      const BoundingSphere s = placeBounds(local, box, model);
+      for (const Vertex& v : mesh.vertices)
+        EXPECT_LE(glm::distance(glm::vec3(model * glm::vec4(v.position, 1.0f)), s.center), s.radius * (1 + 1e-5f));
+    }
+  }
+  // The pillar: a unit cube scaled 0.6 x 3 x 0.6 gets its box's circumsphere, half its diagonal.
+  const MeshData cube = makeBox({0.5f, 0.5f, 0.5f});
+  const BoundingSphere pillar = placeBounds(computeBoundingSphere(cube.vertices), computeAabb(cube.vertices),
+                                            glm::scale(glm::mat4(1.0f), glm::vec3(0.6f, 3.0f, 0.6f)));
+  EXPECT_NEAR(pillar.radius, 0.5f * std::sqrt(0.36f + 9.0f + 0.36f), 1e-5f);
+  // A sphere scaled uniformly keeps its own radius, not its box's corner.
+  const MeshData ball = makeSphere(0.5f, 24, 12);
+  EXPECT_NEAR(placeBounds(computeBoundingSphere(ball.vertices), computeAabb(ball.vertices), glm::scale(glm::mat4(1.0f), glm::vec3(2.0f))).radius,
+              1.0f, 1e-4f);
 }
 
 }  // namespace
