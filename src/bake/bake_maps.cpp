@@ -1,6 +1,8 @@
 #include "bake_maps.hpp"
 
 #include <atomic>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <thread>
 
@@ -22,6 +24,28 @@ struct Texel {
   uint32_t triangle;  // of the reduced mesh
   glm::vec3 bary;
 };
+
+// The detailed surface nearest to P along P + sN, |s| <= r, among the triangles facing along N.
+// The ray starts at the cage, not at P: a ray starting on a surface (the reduced mesh keeps
+// some of the detailed vertices) may miss it. Every hit within the best distance so far is
+// visited, nearest-first from the cage; those facing away are passed over.
+bool nearestFacing(const RayScene& rays, const MeshData& hi, glm::vec3 P, glm::vec3 N, float r, RayHit& best) {
+  const glm::vec3 cage = P + N * r;
+  float nearest = std::numeric_limits<float>::infinity(), tmin = 0.0f, tmax = 2.0f * r;
+  RayHit h;
+  for (int step = 0; step < 64 && tmin <= tmax && rays.cast(cage, -N, tmax, h, tmin); ++step) {
+    const glm::vec3 a = hi.vertices[hi.indices[h.triangle * 3]].position, b = hi.vertices[hi.indices[h.triangle * 3 + 1]].position,
+                    c = hi.vertices[hi.indices[h.triangle * 3 + 2]].position;
+    const float d = std::abs(r - h.t);
+    if (glm::dot(glm::cross(b - a, c - a), N) > 0.0f && d < nearest) {
+      best = h;
+      nearest = d;
+      tmax = r + d;  // a later hit beyond this lies farther from P
+    }
+    tmin = std::nextafter(h.t, std::numeric_limits<float>::infinity());
+  }
+  return nearest <= r;
+}
 }  // namespace
 
 BakedMaps bakeMaps(const MeshData& low, const DetailSource& detail, int size, float reach, int threads) {
@@ -52,8 +76,8 @@ BakedMaps bakeMaps(const MeshData& low, const DetailSource& detail, int size, fl
 
   const RayScene rays(*detail.mesh);
   const MeshData& hi = *detail.mesh;
-  std::atomic<size_t> next{0}, missed{0};
-  std::vector<float> distance(texels.size(), 0.0f);
+  out.offset.assign(n, std::numeric_limits<float>::quiet_NaN());
+  std::atomic<size_t> next{0};
   const auto work = [&] {
     constexpr size_t kChunk = 4096;
     for (size_t begin; (begin = next.fetch_add(kChunk)) < texels.size();)
@@ -69,9 +93,7 @@ BakedMaps bakeMaps(const MeshData& low, const DetailSource& detail, int size, fl
         glm::vec3 detailNormal = N;
         float offset = 0.0f;  // hit height above the reduced surface
         RayHit hit;
-        if (!rays.cast(P + N * reach, -N, 2.0f * reach, hit)) {
-          ++missed;
-        } else {
+        if (nearestFacing(rays, hi, P, N, reach, hit)) {
           const Vertex &h0 = hi.vertices[hi.indices[hit.triangle * 3]], &h1 = hi.vertices[hi.indices[hit.triangle * 3 + 1]],
                        &h2 = hi.vertices[hi.indices[hit.triangle * 3 + 2]];
           detailNormal = glm::normalize(h0.normal * (1 - hit.u - hit.v) + h1.normal * hit.u + h2.normal * hit.v);
@@ -81,7 +103,7 @@ BakedMaps bakeMaps(const MeshData& low, const DetailSource& detail, int size, fl
             material = (*detail.materials)[hi.indices[hit.triangle * 3 + corner]];
           }
           offset = reach - hit.t;
-          distance[k] = std::abs(offset);
+          out.offset[tx.index] = offset;
         }
         const Material& mat = (*detail.table)[static_cast<size_t>(material)];
         // Crevices (hits below the reduced surface) are darker and duller.
@@ -96,12 +118,27 @@ BakedMaps bakeMaps(const MeshData& low, const DetailSource& detail, int size, fl
   for (int t = 1; t < std::max(threads, 1); ++t) pool.emplace_back(work);
   work();
   for (auto& t : pool) t.join();
-  out.rays = texels.size();
-  out.missed = missed;
-  for (float d : distance) out.largestDistance = std::max(out.largestDistance, d);
 
-  // Fill the gutters outwards from the charts, a ring a pass.
-  std::vector<uint8_t> filled = out.covered;
+  out.rays = texels.size();
+  std::vector<float> distances;
+  distances.reserve(texels.size());
+  for (size_t k = 0; k < texels.size(); ++k) {
+    const float d = out.offset[texels[k].index];
+    if (std::isnan(d)) {
+      ++out.missed;
+      continue;
+    }
+    distances.push_back(std::abs(d));
+    out.atLimit += std::abs(d) >= kAtLimit * reach;
+    out.beyondHalfReach += std::abs(d) > 0.5f * reach;
+    out.below += d < 0.0f;
+  }
+  out.distance = spreadOf(std::move(distances));
+
+  // Fill the gutters outwards from the charts, a ring a pass, and the texels that found no
+  // detailed surface from their neighbours the same way.
+  std::vector<uint8_t> filled(n, 0);
+  for (const Texel& tx : texels) filled[tx.index] = !std::isnan(out.offset[tx.index]);
   for (int pass = 0; pass < 16; ++pass) {
     std::vector<uint8_t> now = filled;
     for (int y = 0; y < size; ++y)
@@ -127,6 +164,7 @@ BakedMaps bakeMaps(const MeshData& low, const DetailSource& detail, int size, fl
       }
     filled = std::move(now);
   }
+  for (const Texel& tx : texels) out.missedUnfilled += !filled[tx.index], out.mirrored += out.normal[tx.index].z < 0.0f;
   return out;
 }
 

@@ -1,14 +1,21 @@
 // Baking from the detailed mesh onto the reduced one. For each texel the reduced mesh covers in
-// its atlas, a ray starts `reach` metres out along the interpolated normal (a cage) and runs
-// back in against the detailed mesh (Embree); the hit gives the detailed normal, expressed in
-// the reduced mesh's tangent frame (the normal map), the hit's material (albedo), and how far
-// below the reduced surface it lies, which darkens crevices and dulls their specular.
+// its atlas, the bake takes the detailed surface nearest to the texel's point along the
+// interpolated normal, on either side within `reach`, among the triangles that face the same
+// way as that normal: a ray runs in from a cage `reach` out and passes over the hits that face
+// away (the inside of another part the cage pokes into, the back of a thin one). Taking the
+// first hit from the cage instead took thousands of texels per model from surfaces facing
+// away, some right at the cage. Texels with no facing surface within reach are filled from their neighbours like
+// the gutters; searching farther for them finds surfaces spread evenly out to four times the
+// reach, where no other hit lies, so those are not taken. The hit gives the detailed normal,
+// expressed in the reduced mesh's tangent frame (the normal map), the hit's material (albedo),
+// and how far below the reduced surface it lies, which darkens crevices and dulls their specular.
 // Texels outside every chart are filled from their neighbours so mip levels do not bleed black.
 #pragma once
 #include <vector>
 
 #include "mesh.hpp"
 #include "sculpt.hpp"
+#include "spread.hpp"
 
 namespace ew::bake {
 
@@ -24,9 +31,21 @@ struct BakedMaps {
   std::vector<glm::vec3> albedo;  // linear
   std::vector<float> specular;
   std::vector<uint8_t> covered;   // 1 where a chart is, before dilation
-  size_t rays = 0, missed = 0;
-  float largestDistance = 0.0f;   // |hit - reduced surface| over all hits, metres
+  // Per texel: the hit's signed distance from the reduced surface along its normal (metres,
+  // + outside); NaN outside the charts and where no detailed surface was found.
+  std::vector<float> offset;
+  size_t rays = 0;            // covered texels, one search each
+  size_t missed = 0;          // no facing detailed surface within reach: filled from neighbouring texels
+  size_t missedUnfilled = 0;  // of those, no hit within the 16 fill rings: the reduced normal, material 0
+  size_t atLimit = 0;         // hits at least kAtLimit * reach away: a sign the search is too short
+  size_t beyondHalfReach = 0; // hits more than reach / 2 away
+  size_t below = 0;           // hits below the reduced surface
+  size_t mirrored = 0;        // chart texels whose normal has z < 0 (DXT5_NM brings them back mirrored)
+  Spread distance;            // |offset| over all hits, metres
 };
+
+// Hits at least this share of the reach away count as at the limit.
+inline constexpr float kAtLimit = 0.99f;
 
 BakedMaps bakeMaps(const MeshData& low, const DetailSource& detail, int size, float reach, int threads);
 

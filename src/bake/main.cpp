@@ -30,7 +30,20 @@
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr int kFidelityPixels = 256;  // per side of each fidelity view
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+nlohmann::json spreadFigures(const ew::bake::Spread& s) {
+  return {{"pixels", s.count}, {"mean", s.mean}, {"median", s.median}, {"p95", s.p95}, {"max", s.max}};
+}
+
+nlohmann::json viewFigures(const ew::bake::ViewFidelity& v) {
+  return {{"direction", {v.direction.x, v.direction.y, v.direction.z}},
+          {"degreesWithMap", spreadFigures(v.withMap)},
+          {"degreesWithoutMap", spreadFigures(v.withoutMap)},
+          {"onlyDetailed", v.onlyDetailed},
+          {"onlyReduced", v.onlyReduced}};
+}
 
 struct Detailed {
   ew::MeshData mesh;
@@ -113,14 +126,15 @@ int bakeModel(const std::filesystem::path& manifest, const std::filesystem::path
   const auto write = [&](const std::string& file, const std::vector<uint8_t>& bytes) {
     if (!ew::writeFileAtomic(outDir / file, bytes, error)) throw std::runtime_error(error);
   };
-  const ew::DdsImage normalMap = ew::bake::compressNormalMap(maps.normal, texture, threads);
+  size_t mirrored = 0;
+  const ew::DdsImage normalMap = ew::bake::compressNormalMap(maps.normal, texture, threads, &mirrored);
   write(name + "_normal.dds", ew::encodeDds(normalMap));
   write(name + "_albedo.dds", ew::encodeDds(ew::bake::compressColour(maps.albedo, texture, true, threads)));
   write(name + "_specular.dds", ew::encodeDds(ew::bake::compressGrey(maps.specular, texture, threads)));
   const double compressSeconds = since(t);
 
   t = Clock::now();
-  const ew::bake::Fidelity fid = ew::bake::measureFidelity(d.mesh, atlas.mesh, normalMap, 384);
+  const ew::bake::Fidelity fid = ew::bake::measureFidelity(d.mesh, atlas.mesh, normalMap, kFidelityPixels, threads);
   const double fidelitySeconds = since(t);
   {
     ew::Image8 img{fid.width, fid.height, fid.rgba};
@@ -132,6 +146,10 @@ int bakeModel(const std::filesystem::path& manifest, const std::filesystem::path
   low.bounds = ew::computeBoundingSphere(low.mesh.vertices);
   write(name + ".ewmesh", ew::encodeMesh(low));
 
+  nlohmann::json views = nlohmann::json::array();
+  for (const ew::bake::ViewFidelity& v : fid.views) views.push_back(viewFigures(v));
+  nlohmann::json overall = viewFigures(fid.overall);
+  overall.erase("direction");
   const nlohmann::json figures = {
       {"name", name},
       {"detailedTriangles", d.mesh.indices.size() / 3},
@@ -144,19 +162,35 @@ int bakeModel(const std::filesystem::path& manifest, const std::filesystem::path
       {"atlasGutterViolations", check.gutterViolations},
       {"texture", texture},
       {"rays", maps.rays},
-      {"missedRays", maps.missed},
-      {"searchDistance", reach},
-      {"largestDistance", maps.largestDistance},
-      {"meanNormalAngleWithMap", fid.meanAngleWithMap},
-      {"meanNormalAngleWithoutMap", fid.meanAngleWithoutMap}};  // no times: the same inputs give the same bytes
+      {"search",
+       {{"reach", reach},
+        {"missed", maps.missed},
+        {"missedFill", "from neighbouring texels, like the gutters"},
+        {"missedUnfilled", maps.missedUnfilled}}},
+      {"hitDistance",
+       {{"measure", "|detailed hit - reduced surface point| along the reduced normal, metres"},
+        {"median", maps.distance.median},
+        {"p95", maps.distance.p95},
+        {"max", maps.distance.max},
+        {"atLimit", maps.atLimit},
+        {"beyondHalfReach", maps.beyondHalfReach},
+        {"below", maps.below}}},
+      {"normalsMirrored", {{"charts", maps.mirrored}, {"wholeMap", mirrored}}},
+      {"fidelity", {{"viewSide", kFidelityPixels}, {"overall", overall}, {"views", views}}}};
+  // no times: the same inputs give the same bytes
   const std::string text = figures.dump(2) + "\n";
   write(name + ".bake.json", std::vector<uint8_t>(text.begin(), text.end()));
-  std::printf("%s: normals %.1f degrees off the detailed mesh with the map, %.1f without\n", name.c_str(),
-              fid.meanAngleWithMap, fid.meanAngleWithoutMap);
-  std::printf("%s: %zu -> %zu triangles, %d charts (%.0f%% used, %zu overlapping), %zu rays, %zu missed, largest distance %.1f mm, "
+  const ew::bake::ViewFidelity& all = fid.overall;
+  std::printf("%s: normals off the detailed mesh over %zu views, mean/p95 %.1f/%.1f degrees with the map, %.1f/%.1f without; "
+              "%zu + %zu silhouette pixels\n",
+              name.c_str(), fid.views.size(), all.withMap.mean, all.withMap.p95, all.withoutMap.mean, all.withoutMap.p95,
+              all.onlyDetailed, all.onlyReduced);
+  std::printf("%s: %zu -> %zu triangles, %d charts (%.0f%% used, %zu overlapping), %zu rays, %zu missed, "
+              "hit distance median/p95/max %.2f/%.2f/%.2f mm (%zu at the limit), %zu normals mirrored (%zu in charts), "
               "%.1f s (detail %.1f, reduce %.1f, atlas %.1f, bake %.1f, compress %.1f)\n",
               name.c_str(), d.mesh.indices.size() / 3, low.mesh.indices.size() / 3, atlas.charts, 100.0 * check.utilisation,
-              check.overlappingTexels, maps.rays, maps.missed, maps.largestDistance * 1000.0, since(t0), detailSeconds,
+              check.overlappingTexels, maps.rays, maps.missed, maps.distance.median * 1000.0,
+              maps.distance.p95 * 1000.0, maps.distance.max * 1000.0, maps.atLimit, mirrored, maps.mirrored, since(t0), detailSeconds,
               reduceSeconds, atlasSeconds, bakeSeconds, compressSeconds);
   std::printf("%s: fidelity check %.1f s\n", name.c_str(), fidelitySeconds);
   return 0;

@@ -26,13 +26,13 @@ RayScene::~RayScene() {
   rtcReleaseDevice(device_);
 }
 
-bool RayScene::cast(glm::vec3 o, glm::vec3 d, float maxDistance, RayHit& hit) const {
+bool RayScene::cast(glm::vec3 o, glm::vec3 d, float maxDistance, RayHit& hit, float minDistance) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rh{};
   rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
   rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
-  rh.ray.tnear = 0.0f;
+  rh.ray.tnear = minDistance;
   rh.ray.tfar = maxDistance;
   rh.ray.mask = 0xffffffffu;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;

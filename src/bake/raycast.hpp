@@ -19,8 +19,8 @@ public:
   ~RayScene();
   RayScene(const RayScene&) = delete;
   RayScene& operator=(const RayScene&) = delete;
-  // Safe to call from several threads at once.
-  bool cast(glm::vec3 origin, glm::vec3 direction, float maxDistance, RayHit& hit) const;
+  // The first hit with minDistance <= t <= maxDistance. Safe to call from several threads at once.
+  bool cast(glm::vec3 origin, glm::vec3 direction, float maxDistance, RayHit& hit, float minDistance = 0.0f) const;
 
 private:
   RTCDevice device_ = nullptr;

@@ -71,7 +71,8 @@ glm::vec3 same3(glm::vec3 v) { return v; }
 float same1(float v) { return v; }
 }  // namespace
 
-DdsImage compressNormalMap(const std::vector<glm::vec3>& normals, int size, int threads) {
+DdsImage compressNormalMap(const std::vector<glm::vec3>& normals, int size, int threads, size_t* mirrored) {
+  if (mirrored) *mirrored = static_cast<size_t>(std::count_if(normals.begin(), normals.end(), [](glm::vec3 n) { return n.z < 0.0f; }));
   std::vector<std::vector<uint8_t>> rgba;
   for (const auto& level : mipChain(normals, size, renormalise)) {
     std::vector<uint8_t> px(level.size() * 4);

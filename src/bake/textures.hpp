@@ -11,7 +11,9 @@
 
 namespace ew::bake {
 
-DdsImage compressNormalMap(const std::vector<glm::vec3>& normals, int size, int threads);
+// DXT5_NM keeps x and y only; the shader rebuilds z >= 0, so a normal with z < 0 comes back
+// mirrored in the tangent plane. `mirrored`, when given, receives how many level-0 texels had it.
+DdsImage compressNormalMap(const std::vector<glm::vec3>& normals, int size, int threads, size_t* mirrored = nullptr);
 DdsImage compressColour(const std::vector<glm::vec3>& linear, int size, bool srgb, int threads);
 DdsImage compressGrey(const std::vector<float>& values, int size, int threads);
 // Height for parallax mapping: DXT5 with the height in alpha (8-bit interpolated, far finer

@@ -1,12 +1,16 @@
 // The baker's pieces on small inputs: recipes, surface nets, PLY, the atlas, the normal-map bake
-// against an independent ground truth, and the compressed textures.
+// against an independent ground truth, its figures (hit distances, misses, the fidelity views),
+// and the compressed textures.
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <limits>
 #include <map>
 #include <random>
 
 #include "atlas.hpp"
 #include "bake_maps.hpp"
+#include "fidelity.hpp"
 #include "ply.hpp"
 #include "reduce.hpp"
 #include "surface_nets.hpp"
@@ -207,6 +211,331 @@ TEST(NormalBake, DecodedMapMatchesTheSculptedSurface) {
   EXPECT_GT(static_cast<double>(within) / n, 0.95) << "texels within 6 degrees";
   EXPECT_GT(sumPlain / n, 2.0 * sumMap / n) << "the map should be clearly closer than the plain normal";
   EXPECT_EQ(b.maps.missed, 0u);
+}
+
+// Nearest rank: the smallest value with at least that share of the sample at or below it.
+TEST(Spread, NearestRankPercentiles) {
+  std::vector<float> v;
+  for (int i = 20; i >= 1; --i) v.push_back(static_cast<float>(i));
+  const Spread s = spreadOf(v);
+  EXPECT_EQ(s.count, 20u);
+  EXPECT_DOUBLE_EQ(s.mean, 10.5);
+  EXPECT_DOUBLE_EQ(s.median, 10.0);  // rank 10 of 20
+  EXPECT_DOUBLE_EQ(s.p95, 19.0);     // rank 19 of 20
+  EXPECT_DOUBLE_EQ(s.max, 20.0);
+  const Spread odd = spreadOf({5, 1, 3, 2, 4});
+  EXPECT_DOUBLE_EQ(odd.median, 3.0);
+  EXPECT_DOUBLE_EQ(odd.p95, 5.0);
+  EXPECT_EQ(spreadOf({}).count, 0u);
+  EXPECT_DOUBLE_EQ(spreadOf({}).max, 0.0);
+}
+
+// Where each texel of the atlas lies on the reduced mesh, found the way the bake finds it.
+struct TexelPoint {
+  size_t index;
+  glm::vec3 position, normal;
+};
+std::vector<TexelPoint> texelPoints(const MeshData& low, int size) {
+  std::vector<int64_t> owner(static_cast<size_t>(size) * static_cast<size_t>(size), -1);
+  std::vector<glm::vec3> bary(owner.size());
+  const float s = static_cast<float>(size);
+  for (uint32_t t = 0; t < low.indices.size() / 3; ++t)
+    rasterise(low.vertices[low.indices[t * 3]].uv * s, low.vertices[low.indices[t * 3 + 1]].uv * s,
+              low.vertices[low.indices[t * 3 + 2]].uv * s, size, -1e-3f, [&](int x, int y, glm::vec3 w) {
+                const size_t i = static_cast<size_t>(y) * static_cast<size_t>(size) + static_cast<size_t>(x);
+                owner[i] = t, bary[i] = w;
+              });
+  std::vector<TexelPoint> out;
+  for (size_t i = 0; i < owner.size(); ++i) {
+    if (owner[i] < 0) continue;
+    const uint32_t* v = &low.indices[static_cast<size_t>(owner[i]) * 3];
+    const glm::vec3 w = bary[i];
+    out.push_back({i, low.vertices[v[0]].position * w.x + low.vertices[v[1]].position * w.y + low.vertices[v[2]].position * w.z,
+                   glm::normalize(low.vertices[v[0]].normal * w.x + low.vertices[v[1]].normal * w.y + low.vertices[v[2]].normal * w.z)});
+  }
+  return out;
+}
+
+// Brute force over every triangle (Moller-Trumbore, no Embree): the signed distance s of the
+// triangle facing along N nearest to P on the line P + sN, |s| <= reach; NaN when none.
+float nearestFacingBruteForce(const MeshData& m, glm::vec3 P, glm::vec3 N, float reach) {
+  float best = std::numeric_limits<float>::quiet_NaN();
+  for (size_t t = 0; t + 2 < m.indices.size(); t += 3) {
+    const glm::vec3 a = m.vertices[m.indices[t]].position, b = m.vertices[m.indices[t + 1]].position, c = m.vertices[m.indices[t + 2]].position;
+    const glm::vec3 e1 = b - a, e2 = c - a;
+    if (glm::dot(glm::cross(e1, e2), N) <= 0.0f) continue;
+    const glm::vec3 p = glm::cross(N, e2);
+    const float det = glm::dot(e1, p);
+    const glm::vec3 o = P - a;
+    const float u = glm::dot(o, p) / det;
+    const glm::vec3 q = glm::cross(o, e1);
+    const float v = glm::dot(N, q) / det, s = glm::dot(e2, q) / det;
+    if (u < 0 || v < 0 || u + v > 1 || std::abs(s) > reach) continue;
+    if (std::isnan(best) || std::abs(s) < std::abs(best)) best = s;
+  }
+  return best;
+}
+
+// The bake's hit distances: per texel, the brute-force nearest facing triangle; on the recipe's
+// own distance function, the hit lies on the surface; the figures are those of the per-texel
+// distances (recounted here with nth_element).
+TEST(NormalBake, HitDistancesMatchABruteForceSearchAndTheRecipe) {
+  const Baked& b = bumpyBake();
+  const std::vector<TexelPoint> points = texelPoints(b.atlas.mesh, b.maps.size);
+  ASSERT_EQ(points.size(), b.maps.rays);
+  size_t checked = 0, agree = 0;
+  float worstSurface = 0;
+  for (size_t k = 0; k < points.size(); k += 41) {
+    const TexelPoint& p = points[k];
+    const float truth = nearestFacingBruteForce(b.detailed.mesh, p.position, p.normal, b.reach);
+    const float baked = b.maps.offset[p.index];
+    ASSERT_FALSE(std::isnan(truth));
+    ASSERT_FALSE(std::isnan(baked));
+    agree += std::abs(truth - baked) < 2e-5f;
+    ++checked;
+    worstSurface = std::max(worstSurface, std::abs(evaluate(b.sculpt, p.position + p.normal * baked).distance));
+  }
+  ASSERT_GT(checked, 300u);
+  EXPECT_GE(agree, checked - 1) << "texels whose hit is not the nearest facing triangle";
+  EXPECT_LT(worstSurface, 1.5e-3f) << "a hit off the sculpted surface";
+
+  std::vector<float> d;
+  size_t below = 0;
+  for (float o : b.maps.offset)
+    if (!std::isnan(o)) d.push_back(std::abs(o)), below += o < 0;
+  ASSERT_EQ(d.size(), b.maps.rays - b.maps.missed);
+  const auto rank = [&](double share) {
+    std::vector<float> c = d;
+    const size_t r = static_cast<size_t>(std::ceil(share * static_cast<double>(c.size()))) - 1;
+    std::nth_element(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(r), c.end());
+    return static_cast<double>(c[r]);
+  };
+  EXPECT_EQ(b.maps.distance.median, rank(0.5));
+  EXPECT_EQ(b.maps.distance.p95, rank(0.95));
+  EXPECT_EQ(b.maps.distance.max, static_cast<double>(*std::max_element(d.begin(), d.end())));
+  EXPECT_EQ(b.maps.below, below);
+  EXPECT_GT(below, d.size() / 10);
+  EXPECT_LT(b.maps.distance.max, 0.25 * b.reach) << "the search reaches far beyond every hit";
+  EXPECT_EQ(b.maps.atLimit, 0u);
+  EXPECT_EQ(b.maps.beyondHalfReach, 0u);
+}
+
+// A box as 12 outward triangles, each face with its own four vertices and normal.
+void addBox(MeshData& m, glm::vec3 lo, glm::vec3 hi) {
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side) {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      glm::vec3 n(0.0f);
+      n[axis] = side ? 1.0f : -1.0f;
+      const uint32_t base = static_cast<uint32_t>(m.vertices.size());
+      for (int k = 0; k < 4; ++k) {
+        glm::vec3 p;
+        p[axis] = side ? hi[axis] : lo[axis];
+        p[u] = (k == 1 || k == 2) ? hi[u] : lo[u];
+        p[v] = k >= 2 ? hi[v] : lo[v];
+        m.vertices.push_back({p, n, glm::vec4(0), glm::vec2(0)});
+      }
+      // (c1 - c0) x (c2 - c0) points along +axis.
+      const uint32_t tris[2][6] = {{0, 2, 1, 0, 3, 2}, {0, 1, 2, 0, 2, 3}};
+      for (uint32_t i : tris[side]) m.indices.push_back(base + i);
+    }
+}
+
+// The reduced mesh: the square |x|, |z| <= 0.5 at y = 0, facing +y, its uv the whole atlas.
+MeshData flatSquare(float half) {
+  MeshData m;
+  for (glm::vec2 c : {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(1, 1), glm::vec2(-1, 1)})
+    m.vertices.push_back({glm::vec3(c.x * half, 0, c.y * half), glm::vec3(0, 1, 0), glm::vec4(1, 0, 0, 1), (c + 1.0f) * 0.5f});
+  m.indices = {0, 2, 1, 0, 3, 2};
+  return m;
+}
+
+// Detailed surfaces at known heights over the square (reach 4 cm):
+//   x < -0.2: a slab from -4 to +6 mm: the top (+6 mm) faces up, the nearer bottom (-4) faces away;
+//   |x| < 0.2: a slab topped at -2 mm under a floating box from +20 to +30 mm, whose top the
+//              ray from the cage meets first;
+//   x > 0.2, z < 0.2: a slab topped at +3 mm under a box from +10 to +50 mm holding the cage;
+//   x > 0.2, z > 0.2: only that box: no surface facing up within reach.
+struct Ledges {
+  MeshData low = flatSquare(0.5f), high;
+  std::vector<Material> table{{"stone", glm::vec3(0.5f, 0.4f, 0.3f), 0.5f, 32.0f}};
+  int size = 64;
+  static float expected(glm::vec3 p) {
+    if (p.x < -0.2f) return 0.006f;
+    if (p.x < 0.2f) return -0.002f;
+    return p.z < 0.2f ? 0.003f : std::numeric_limits<float>::quiet_NaN();
+  }
+  Ledges() {
+    addBox(high, {-0.6f, -0.004f, -0.6f}, {-0.2f, 0.006f, 0.6f});
+    addBox(high, {-0.2f, -0.010f, -0.6f}, {0.2f, -0.002f, 0.6f});
+    addBox(high, {-0.2f, 0.020f, -0.6f}, {0.2f, 0.030f, 0.6f});
+    addBox(high, {0.2f, -0.010f, -0.6f}, {0.6f, 0.003f, 0.2f});
+    addBox(high, {0.2f, 0.010f, -0.6f}, {0.6f, 0.050f, 0.6f});
+  }
+  BakedMaps bake(float reach, int threads) const { return bakeMaps(low, {&high, nullptr, &table}, size, reach, threads); }
+};
+
+TEST(NormalBake, TakesTheNearestFacingSurfaceAndFillsTheMisses) {
+  const Ledges l;
+  const BakedMaps m = l.bake(0.04f, 2);
+  const std::vector<TexelPoint> points = texelPoints(l.low, l.size);
+  ASSERT_EQ(points.size(), static_cast<size_t>(l.size * l.size));
+  size_t up = 0, down = 0, ledge = 0, holes = 0;
+  std::vector<uint8_t> hit(points.size(), 0);
+  for (const TexelPoint& p : points) {
+    const float want = Ledges::expected(p.position);
+    if (std::isnan(want)) {
+      ASSERT_TRUE(std::isnan(m.offset[p.index])) << p.position.x << " " << p.position.z;
+      ++holes;
+      continue;
+    }
+    ASSERT_NEAR(m.offset[p.index], want, 1e-6f) << p.position.x << " " << p.position.z;
+    ASSERT_GT(m.normal[p.index].z, 0.9999f);
+    hit[p.index] = 1;
+    (want == 0.006f ? up : want < 0 ? down : ledge)++;
+  }
+  EXPECT_EQ(m.rays, points.size());
+  EXPECT_EQ(m.missed, holes);
+  EXPECT_GT(holes, 300u);
+  EXPECT_EQ(m.below, down);
+  EXPECT_EQ(m.mirrored, 0u);
+  EXPECT_EQ(m.atLimit, 0u);
+  // |distances| sorted: `down` of 2 mm, `ledge` of 3 mm, `up` of 6 mm.
+  const auto rank = [&](double share) {
+    const size_t r = static_cast<size_t>(std::ceil(share * static_cast<double>(up + down + ledge)));
+    return r <= down ? 0.002 : r <= down + ledge ? 0.003 : 0.006;
+  };
+  EXPECT_NEAR(m.distance.median, rank(0.5), 1e-6);
+  EXPECT_NEAR(m.distance.p95, rank(0.95), 1e-6);
+  EXPECT_NEAR(m.distance.max, 0.006, 1e-6);
+
+  // Misses are filled ring by ring from the hits, 16 rings deep; deeper ones keep the flat
+  // normal and material 0 at the reduced surface (cavity 0.5: 0.85 of the albedo).
+  const int n = l.size;
+  size_t unfilled = 0;
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      const size_t i = static_cast<size_t>(y * n + x);
+      if (hit[i]) continue;
+      int nearest = 1 << 20;
+      for (int yy = 0; yy < n; ++yy)
+        for (int xx = 0; xx < n; ++xx)
+          if (hit[static_cast<size_t>(yy * n + xx)]) nearest = std::min(nearest, std::max(std::abs(xx - x), std::abs(yy - y)));
+      const float flat = l.table[0].albedo.x * 0.85f;
+      if (nearest > 16) {
+        ++unfilled;
+        EXPECT_EQ(m.normal[i], glm::vec3(0, 0, 1));
+        EXPECT_FLOAT_EQ(m.albedo[i].x, flat);
+      } else if (nearest == 1) {  // the first ring: the mean of the neighbouring hits
+        float sum = 0;
+        int count = 0;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int xx = x + dx, yy = y + dy;
+            if (xx < 0 || yy < 0 || xx >= n || yy >= n || !hit[static_cast<size_t>(yy * n + xx)]) continue;
+            sum += m.albedo[static_cast<size_t>(yy * n + xx)].x, ++count;
+          }
+        EXPECT_FLOAT_EQ(m.albedo[i].x, sum / static_cast<float>(count)) << x << " " << y;
+      } else {
+        EXPECT_NE(m.albedo[i].x, flat) << x << " " << y << ": not filled from the hits";
+      }
+    }
+  EXPECT_GT(unfilled, 0u);
+  EXPECT_EQ(m.missedUnfilled, unfilled);
+
+  // A search just long enough for the 6 mm ledge puts it at the limit.
+  const BakedMaps tight = l.bake(0.00605f, 2);
+  EXPECT_EQ(tight.atLimit, up);
+  EXPECT_EQ(tight.missed, holes);
+  EXPECT_EQ(tight.beyondHalfReach, up);
+
+  // The same inputs give the same bytes whatever the threads.
+  const BakedMaps again = l.bake(0.04f, 3);
+  EXPECT_EQ(std::memcmp(again.offset.data(), m.offset.data(), m.offset.size() * sizeof(float)), 0);
+  EXPECT_EQ(std::memcmp(again.normal.data(), m.normal.data(), m.normal.size() * sizeof(glm::vec3)), 0);
+  EXPECT_EQ(again.distance.mean, m.distance.mean);
+}
+
+// A map holding one tangent-space normal everywhere.
+DdsImage uniformMap(glm::vec3 n, int size) {
+  return compressNormalMap(std::vector<glm::vec3>(static_cast<size_t>(size * size), glm::normalize(n)), size, 1);
+}
+
+TEST(Fidelity, SevenViewsAndZeroForTheSameMesh) {
+  const MeshData& m = bumpyBake().atlas.mesh;
+  const Fidelity f = measureFidelity(m, m, uniformMap({0, 0, 1}, 64), 96, 2);
+  ASSERT_EQ(f.views.size(), 7u);
+  EXPECT_EQ(f.width, 3 * 96);
+  EXPECT_EQ(f.height, 7 * 96);
+  size_t pixels = 0;
+  for (size_t v = 0; v < f.views.size(); ++v) {
+    const ViewFidelity& view = f.views[v];
+    EXPECT_NEAR(glm::length(view.direction), 1.0f, 1e-6f);
+    EXPECT_GT(view.withMap.count, 96u * 96u / 4) << "the model fills the view";
+    EXPECT_EQ(view.withoutMap.max, 0.0) << v;
+    EXPECT_LT(view.withMap.max, 0.5) << v << ": a flat map is the plain normal, but for 8-bit x and y";
+    EXPECT_EQ(view.onlyDetailed + view.onlyReduced, 0u) << v;
+    pixels += view.withMap.count;
+  }
+  EXPECT_EQ(f.overall.withMap.count, pixels);
+  const double up = glm::radians(20.0);
+  for (size_t a = 0; a < 6; ++a) {  // the ring: 60 degrees apart, 20 up
+    EXPECT_NEAR(f.views[a].direction.y, std::sin(up), 1e-6);
+    EXPECT_NEAR(glm::dot(f.views[a].direction, f.views[(a + 1) % 6].direction), std::pow(std::cos(up), 2) * 0.5 + std::pow(std::sin(up), 2), 1e-6);
+  }
+}
+
+// A square with every detailed normal tilted 10 degrees (towards +x+z), seen from above: the
+// plain normal is 10 degrees off at every pixel, a map holding the tilt brings it back; where
+// one square is larger than the other, the extra pixels are silhouette mismatches in proportion
+// to the areas.
+TEST(Fidelity, KnownTiltAndSilhouettes) {
+  const float tilt = glm::radians(10.0f), side = std::sin(tilt) / std::sqrt(2.0f);
+  const auto tilted = [&](float half) {
+    MeshData m = flatSquare(half);
+    for (Vertex& v : m.vertices) v.normal = glm::vec3(side, std::cos(tilt), side);
+    return m;
+  };
+  // The reduced frame: T = +x, B = cross(N, T) = -z, N = +y.
+  const DdsImage map = uniformMap({side, -side, std::cos(tilt)}, 64);
+  const int size = 128;
+  const double all = size * size;
+  {
+    const Fidelity f = measureFidelity(tilted(0.25f), flatSquare(0.35f), map, size, 2);
+    const ViewFidelity& top = f.views[6];
+    EXPECT_NEAR(top.direction.y, 1.0f, 1e-6f);
+    EXPECT_NEAR(top.withoutMap.mean, 10.0, 1e-3);
+    EXPECT_NEAR(top.withoutMap.median, 10.0, 1e-3);
+    EXPECT_NEAR(top.withoutMap.max, 10.0, 1e-3);
+    EXPECT_LT(top.withMap.max, 0.5);
+    // The view is fitted 5% wider than the reduced square.
+    EXPECT_NEAR(top.withMap.count / all, std::pow(0.25 / (0.35 * 1.05), 2), 0.02);
+    EXPECT_NEAR(top.onlyReduced / all, std::pow(1 / 1.05, 2) - std::pow(0.25 / (0.35 * 1.05), 2), 0.02);
+    EXPECT_EQ(top.onlyDetailed, 0u);
+  }
+  {
+    const Fidelity f = measureFidelity(tilted(0.35f), flatSquare(0.25f), map, size, 1);
+    const ViewFidelity& top = f.views[6];
+    EXPECT_NEAR(top.withMap.count / all, std::pow(1 / 1.05, 2), 0.02);
+    EXPECT_EQ(top.onlyDetailed, size * size - top.withMap.count) << "the detailed square fills the view";
+    EXPECT_EQ(top.onlyReduced, 0u);
+    const Fidelity one = measureFidelity(tilted(0.35f), flatSquare(0.25f), map, size, 3);
+    EXPECT_EQ(one.overall.withMap.mean, f.overall.withMap.mean) << "independent of the threads";
+    EXPECT_EQ(one.rgba, f.rgba);
+  }
+}
+
+// DXT5_NM rebuilds z >= 0: a normal below the tangent plane comes back mirrored, and is counted.
+TEST(Textures, CountsTheNormalsDxt5nmMirrors) {
+  std::vector<glm::vec3> n(16 * 16, glm::vec3(0, 0, 1));
+  for (size_t i = 0; i < 37; ++i) n[i * 5] = glm::normalize(glm::vec3(0.3f, 0.2f, -0.8f));
+  n[255] = glm::vec3(1, 0, 0);  // in the plane: not mirrored
+  size_t mirrored = 0;
+  const auto px = decompressLevel(compressNormalMap(n, 16, 1, &mirrored), 0);
+  EXPECT_EQ(mirrored, 37u);
+  const glm::vec3 back = decodeNormal(&px[0]);
+  EXPECT_GT(back.z, 0.0f);
+  EXPECT_NEAR(back.z, -n[0].z, 0.05f);
 }
 
 TEST(Textures, FullMipChainsThatRoundTrip) {
