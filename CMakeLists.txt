@@ -45,6 +45,7 @@ add_library(edelweiss_core STATIC
   src/image_io.cpp
   src/file_io.cpp
   src/mesh_format.cpp
+  src/animation.cpp
   src/dds.cpp
   src/ui.cpp
   passes/shadow.cpp
@@ -83,6 +84,7 @@ add_library(edelweiss_bake_lib STATIC
   src/bake/scene_gltf.cpp
   src/bake/materials.cpp
   src/bake/json_file.cpp
+  src/bake/poses.cpp
 )
 target_include_directories(edelweiss_bake_lib PUBLIC src/bake)
 target_compile_options(edelweiss_bake_lib PRIVATE -Wall -Wextra -Wpedantic)

@@ -6,11 +6,12 @@ add_executable(unit_tests
   unit/test_mesh.cpp
   unit/test_shader_preprocessor.cpp
   unit/test_formats.cpp
+  unit/test_animation.cpp
 )
 target_link_libraries(unit_tests PRIVATE edelweiss_core GTest::gtest_main)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(bake_tests unit/test_bake.cpp)
+add_executable(bake_tests unit/test_bake.cpp unit/test_poses.cpp)
 target_link_libraries(bake_tests PRIVATE edelweiss_bake_lib GTest::gtest_main)
 target_compile_definitions(bake_tests PRIVATE EDELWEISS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 if(EDELWEISS_BAKE_ASSETS)
@@ -71,4 +72,9 @@ if(EDELWEISS_BENCH)
   find_package(benchmark REQUIRED)
   add_executable(edelweiss_bench bench/bench_frame.cpp)
   target_link_libraries(edelweiss_bench PRIVATE edelweiss_core benchmark::benchmark)
+  add_executable(edelweiss_bench_animation bench/bench_animation.cpp)
+  target_link_libraries(edelweiss_bench_animation PRIVATE edelweiss_core benchmark::benchmark)
+  if(EDELWEISS_BAKE_ASSETS)
+    target_compile_definitions(edelweiss_bench_animation PRIVATE EDELWEISS_ASSET_DIR="${CMAKE_BINARY_DIR}/assets")
+  endif()
 endif()

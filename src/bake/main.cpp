@@ -1,7 +1,8 @@
 // edelweiss-bake: makes the museum's assets from what assets/ describes.
 //   edelweiss-bake model assets/models/raptor.json --out DIR [--cache DIR]
 // sculpts (or reads the PLY of) the detailed mesh, reduces it, lays out its atlas, bakes the
-// normal, albedo and specular maps from the detailed surface, and writes NAME.ewmesh,
+// normal, albedo and specular maps from the detailed surface, poses the keyframes its
+// "animation" section describes (src/bake/poses.hpp), and writes NAME.ewmesh,
 // NAME_normal.dds, NAME_albedo.dds, NAME_specular.dds and NAME.bake.json (the figures);
 //   edelweiss-bake scene assets/scene.json --models DIR --out DIR/museum.gltf
 // writes the glTF scene that places them.
@@ -11,6 +12,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <thread>
 
 #include "atlas.hpp"
@@ -22,6 +24,7 @@
 #include "image_io.hpp"
 #include "mesh_format.hpp"
 #include "ply.hpp"
+#include "poses.hpp"
 #include "reduce.hpp"
 #include "scene_gltf.hpp"
 #include "surface_nets.hpp"
@@ -70,10 +73,16 @@ int bakeModel(const std::filesystem::path& manifest, const std::filesystem::path
   if (texture < 64 || texture > 8192 || (texture & (texture - 1)))
     throw std::runtime_error(manifest.string() + ": texture must be a power of two from 64 to 8192");
 
+  std::optional<ew::bake::Animation> animation;
+  const auto readAnimation = [&](const ew::bake::Sculpt* s) {  // before the long steps, so a bad one fails fast
+    if (m.contains("animation")) animation = ew::bake::parseAnimation(m["animation"], manifest.string() + ".animation", s);
+  };
+
   Detailed d;
   float reach = 0.0f;  // how far around the reduced surface the bake looks for the detailed one
   if (m.contains("sculpt")) {
     const ew::bake::Sculpt s = ew::bake::loadSculpt(manifest.parent_path() / m["sculpt"].get<std::string>());
+    readAnimation(&s);
     ew::bake::DetailedMesh dm = ew::bake::meshSculpt(s, threads);
     d.mesh = std::move(dm.mesh);
     d.materials = std::move(dm.materials);
@@ -83,6 +92,7 @@ int bakeModel(const std::filesystem::path& manifest, const std::filesystem::path
     if (!std::filesystem::exists(ply))
       throw std::runtime_error(ply.string() + " is missing: the build fetches it with `npm pack`; without network, "
                                "configure with -DEDELWEISS_DRAGON_PLY=/path/to/dragon_vrip.ply(.gz)");
+    readAnimation(nullptr);
     d = loadScan(ply, m);
   } else {
     throw std::runtime_error(manifest.string() + ": names neither a sculpt nor a ply");
@@ -101,6 +111,16 @@ int bakeModel(const std::filesystem::path& manifest, const std::filesystem::path
   ew::bake::Atlas atlas = ew::bake::buildAtlas(r.mesh, texture, 4);
   const ew::bake::AtlasCheck check = ew::bake::checkAtlas(atlas, texture, 4);
   const double atlasSeconds = since(t);
+
+  // The poses before any file is written: a pose that folds the surface stops the bake here.
+  std::vector<ew::Keyframe> keyframes;
+  float largestMovement = 0.0f;
+  if (animation) {
+    keyframes = ew::bake::poseKeyframes(*animation, atlas.mesh, manifest.string() + ".animation");
+    for (const ew::Keyframe& k : keyframes)
+      for (size_t v = 0; v < k.vertices.size(); ++v)
+        largestMovement = std::max(largestMovement, glm::distance(k.vertices[v].position, atlas.mesh.vertices[v].position));
+  }
 
   t = Clock::now();
   const ew::bake::DetailSource src{&d.mesh, d.materials.empty() ? nullptr : &d.materials, &d.table};
@@ -130,9 +150,17 @@ int bakeModel(const std::filesystem::path& manifest, const std::filesystem::path
   ew::MeshFile low;
   low.mesh = std::move(atlas.mesh);
   low.bounds = ew::computeBoundingSphere(low.mesh.vertices);
+  if (animation) {
+    low.keyframes = std::move(keyframes);
+    // The sphere must hold every pose; a blend of two keys lies between them, so inside it too.
+    std::vector<ew::Vertex> all = low.mesh.vertices;
+    for (const ew::Keyframe& k : low.keyframes)
+      for (const ew::KeyVertex& v : k.vertices) all.push_back({v.position, {}, {}, {}});
+    low.bounds = ew::computeBoundingSphere(all);
+  }
   write(name + ".ewmesh", ew::encodeMesh(low));
 
-  const nlohmann::json figures = {
+  nlohmann::json figures = {
       {"name", name},
       {"detailedTriangles", d.mesh.indices.size() / 3},
       {"reducedTriangles", low.mesh.indices.size() / 3},
@@ -149,6 +177,11 @@ int bakeModel(const std::filesystem::path& manifest, const std::filesystem::path
       {"largestDistance", maps.largestDistance},
       {"meanNormalAngleWithMap", fid.meanAngleWithMap},
       {"meanNormalAngleWithoutMap", fid.meanAngleWithoutMap}};  // no times: the same inputs give the same bytes
+  if (animation) {
+    figures["keyframes"] = low.keyframes.size();
+    figures["animationPeriod"] = low.keyframes.back().time - low.keyframes.front().time;
+    figures["largestKeyframeMovement"] = largestMovement;
+  }
   const std::string text = figures.dump(2) + "\n";
   write(name + ".bake.json", std::vector<uint8_t>(text.begin(), text.end()));
   std::printf("%s: normals %.1f degrees off the detailed mesh with the map, %.1f without\n", name.c_str(),

@@ -62,6 +62,8 @@ float shapeDistance(const Part& part, glm::vec3 p) {
   return 1e9f;
 }
 
+}  // namespace
+
 float partDistance(const Part& part, glm::vec3 p) {
   if (part.scale == glm::vec3(1.0f)) return shapeDistance(part, p);
   // A squashed distance field, scaled by the smallest factor so it never overestimates.
@@ -69,6 +71,8 @@ float partDistance(const Part& part, glm::vec3 p) {
   const float shrink = std::min({part.scale.x, part.scale.y, part.scale.z});
   return shapeDistance(part, pivot + (p - pivot) / part.scale) * shrink;
 }
+
+namespace {
 
 // Hash of an integer lattice point to [0, 1)^3, for the cell noises.
 glm::vec3 hash3(glm::ivec3 c) {

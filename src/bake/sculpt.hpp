@@ -74,6 +74,8 @@ struct Sample {
   int material;
 };
 
+// The distance to one part's own shape (before it is combined with the others): negative inside.
+float partDistance(const Part& part, glm::vec3 p);
 // The parts that can matter within `radius` of `p`, as indices in order.
 void partsNear(const Sculpt& s, glm::vec3 p, float radius, std::vector<int>& out);
 // The distance at p, using only `parts` (all parts when null).

@@ -108,6 +108,11 @@ TEST(MeshFormat, RejectsCraftedContent) {
   EXPECT_EQ(meshError(b), "m.ewmesh: a vertex holds a NaN or infinity");
 
   b = good;
+  std::memcpy(b.data() + keys + (4 + 24 * 36) + 4 + 5 * 36 + 16, &nan, 4);  // keyframe 1, vertex 5, normal y
+  reseal(b);
+  EXPECT_EQ(meshError(b), "m.ewmesh: keyframe 1 holds a NaN or infinity");
+
+  b = good;
   const float earlier = -1.0f;
   std::memcpy(b.data() + keys + 4 + 24 * 36, &earlier, 4);  // second keyframe's time
   reseal(b);

@@ -1,0 +1,73 @@
+// The keyframe blend, scalar reference against SSE, over the raptor's vertices: the baked
+// raptor.ewmesh when the build baked it, otherwise random keys of the same size. Not a test.
+//   build/release/tests/edelweiss_bench_animation --benchmark_min_time=2
+// The SSE/scalar speed ratio is the ratio of the two times per iteration.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <random>
+
+#include "animation.hpp"
+
+namespace {
+
+struct Keys {
+  std::unique_ptr<ew::KeyframeTrack> track;
+  std::string source;
+};
+
+Keys synthetic(size_t count) {
+  std::mt19937 rng(1);
+  std::normal_distribution<float> g;
+  const auto unit = [&] { return glm::normalize(glm::vec3(g(rng), g(rng), g(rng)) + glm::vec3(1e-3f)); };
+  std::vector<ew::Keyframe> keys;
+  for (int k = 0; k < 3; ++k) {
+    ew::Keyframe key{static_cast<float>(k), {}};
+    for (size_t i = 0; i < count; ++i) key.vertices.push_back({{g(rng), g(rng), g(rng)}, unit(), unit()});
+    keys.push_back(std::move(key));
+  }
+  return {std::make_unique<ew::KeyframeTrack>(std::move(keys)), "synthetic"};
+}
+
+Keys load() {
+#ifdef EDELWEISS_ASSET_DIR
+  const std::filesystem::path path = std::filesystem::path(EDELWEISS_ASSET_DIR) / "raptor.ewmesh";
+  ew::MeshFile file;
+  std::string error;
+  if (std::filesystem::exists(path) && ew::loadMeshFile(path, file, error) && file.keyframes.size() >= 2)
+    return Keys{std::make_unique<ew::KeyframeTrack>(std::move(file.keyframes)), path.string()};
+#endif
+  return synthetic(34626);  // the baked raptor's vertex count
+}
+
+const Keys& keys() {
+  static const Keys k = [] {
+    Keys loaded = load();
+    benchmark::AddCustomContext("keys", loaded.source);
+    benchmark::AddCustomContext("vertices", std::to_string(loaded.track->vertexCount()));
+    benchmark::AddCustomContext("sse", ew::sseAvailable() ? "yes" : "no (scalar fallback)");
+    return loaded;
+  }();
+  return k;
+}
+
+template <bool Sse>
+void blend(benchmark::State& state) {
+  const ew::KeyframeTrack& track = *keys().track;
+  std::vector<ew::KeyVertex> out(track.vertexCount());
+  for (auto _ : state) {
+    if (Sse) ew::interpolateSse(track.soaKey(0), track.soaKey(1), 0.37f, out);
+    else ew::interpolateScalar(track.key(0), track.key(1), 0.37f, out);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * out.size()));
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * out.size() * 3 * sizeof(ew::KeyVertex)));
+}
+
+BENCHMARK(blend<false>)->Name("interpolate/scalar")->Unit(benchmark::kMicrosecond);
+BENCHMARK(blend<true>)->Name("interpolate/sse")->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
