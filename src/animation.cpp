@@ -90,8 +90,12 @@ void renormalise4(__m128& x, __m128& y, __m128& z, const float* fallback) {
   const __m128 ok = _mm_cmpgt_ps(length2, _mm_set1_ps(kMinLength2));
   // Where !ok this is 1/0 and a NaN below; the select drops those lanes.
   const __m128 inverse = _mm_div_ps(_mm_set1_ps(1.0f), _mm_sqrt_ps(length2));
+  x = _mm_mul_ps(x, inverse);
+  y = _mm_mul_ps(y, inverse);
+  z = _mm_mul_ps(z, inverse);
+  if (_mm_movemask_ps(ok) == 0xf) return;  // the usual case: all four had a direction
   const auto select = [&](__m128 v, const float* other) {
-    return _mm_or_ps(_mm_and_ps(ok, _mm_mul_ps(v, inverse)), _mm_andnot_ps(ok, _mm_loadu_ps(other)));
+    return _mm_or_ps(_mm_and_ps(ok, v), _mm_andnot_ps(ok, _mm_loadu_ps(other)));
   };
   x = select(x, fallback);
   y = select(y, fallback + 4);

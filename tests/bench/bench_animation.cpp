@@ -1,7 +1,8 @@
 // The keyframe blend, scalar reference against SSE, over the raptor's vertices: the baked
 // raptor.ewmesh when the build baked it, otherwise random keys of the same size. Not a test.
 //   build/release/tests/edelweiss_bench_animation --benchmark_min_time=2
-// The SSE/scalar speed ratio is the ratio of the two times per iteration.
+// The SSE/scalar speed ratio is the ratio of the two times per iteration; the runs over the first
+// 2048 vertices (keys and output in L2) show it without the memory traffic of the whole mesh.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -51,10 +52,11 @@ const Keys& keys() {
   return k;
 }
 
+// state.range(0) vertices from the start of the mesh: all of them, and a run that stays in cache.
 template <bool Sse>
 void blend(benchmark::State& state) {
   const ew::KeyframeTrack& track = *keys().track;
-  std::vector<ew::KeyVertex> out(track.vertexCount());
+  std::vector<ew::KeyVertex> out(static_cast<size_t>(state.range(0)));
   for (auto _ : state) {
     if (Sse) ew::interpolateSse(track.soaKey(0), track.soaKey(1), 0.37f, out);
     else ew::interpolateScalar(track.key(0), track.key(1), 0.37f, out);
@@ -65,9 +67,16 @@ void blend(benchmark::State& state) {
   state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * out.size() * 3 * sizeof(ew::KeyVertex)));
 }
 
-BENCHMARK(blend<false>)->Name("interpolate/scalar")->Unit(benchmark::kMicrosecond);
-BENCHMARK(blend<true>)->Name("interpolate/sse")->Unit(benchmark::kMicrosecond);
-
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  const auto all = static_cast<int64_t>(keys().track->vertexCount());
+  for (const int64_t n : {all, std::min<int64_t>(all, 2048)}) {
+    benchmark::RegisterBenchmark("interpolate/scalar", blend<false>)->Arg(n)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark("interpolate/sse", blend<true>)->Arg(n)->Unit(benchmark::kMicrosecond);
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
