@@ -183,6 +183,9 @@ Animation parseAnimation(const json& j, const std::string& where, const Sculpt* 
       if (a.deformers[d].kind == Deformer::Kind::Scale) {
         const glm::dvec3 s = glm::dvec3(1.0) + key.amounts[d] * (a.deformers[d].scale - glm::dvec3(1.0));
         if (glm::any(glm::lessThanEqual(s, glm::dvec3(0.0)))) fail(field, "scales by zero or less");
+        if (glm::any(glm::greaterThan(s, glm::dvec3(10.0)))) fail(field, "scales by more than 10");
+      } else if (std::abs(key.amounts[d]) > 360.0) {
+        fail(field, "turns by more than a full turn");
       }
     }
     a.keys.push_back(std::move(key));

@@ -81,6 +81,9 @@ TEST(Poses, BadSectionsNameTheField) {
   json squash = with("/deformers/0", json::parse(R"({"name": "squash", "scale": {"center": [0, 0, 0], "by": [0.5, 1, 1]}})"));
   squash["keys"][1]["pose"] = {{"squash", 2.0}};  // 1 + 2 (0.5 - 1) = 0
   EXPECT_EQ(animationError(squash), "m.json.animation.keys[1].pose.squash: scales by zero or less");
+  squash["keys"][1]["pose"] = {{"squash", -20.0}};  // 1 - 20 (0.5 - 1) = 11
+  EXPECT_EQ(animationError(squash), "m.json.animation.keys[1].pose.squash: scales by more than 10");
+  EXPECT_EQ(animationError(with("/keys/1/pose", json::parse(R"({"spin": 1e300})"))), "m.json.animation.keys[1].pose.spin: turns by more than a full turn");
   EXPECT_EQ(animationError(with("/deformers/0", json::parse(R"({"name": "s", "scale": {"center": [0, 0, 0], "by": [1, 0, 1]}})"))),
             "m.json.animation.deformers[0].scale.by: must be positive");
 }
