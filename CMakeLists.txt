@@ -42,6 +42,9 @@ add_library(edelweiss_core STATIC
   src/scene.cpp
   src/shading.cpp
   src/renderer.cpp
+  src/texture.cpp
+  src/culling.cpp
+  src/draw_list.cpp
   src/image_io.cpp
   src/file_io.cpp
   src/mesh_format.cpp

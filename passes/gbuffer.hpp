@@ -1,13 +1,19 @@
-// Geometry pass. Reads: the draw list and the camera. Writes the G-buffer: GBuffer.Albedo,
-// GBuffer.Normal, GBuffer.Specular (colour attachments, in the MRT slots of kGBufferChannels) and
-// GBuffer.Depth. Lighting then runs once per pixel, not once per drawn fragment.
+// Geometry pass. Reads: the scene's items (culled against the view frustum, grouped into one
+// instanced draw per mesh and material), their materials' maps, the camera. Writes the G-buffer:
+// GBuffer.Albedo, GBuffer.Normal, GBuffer.Specular (colour attachments, in the MRT slots of
+// kGBufferChannels) and GBuffer.Depth. Per fragment: the parallax shift from the height map
+// first, then albedo, specular and the tangent-space normal map fetched at the shifted uv, the
+// normal resolved to world space through the tangent frame. Lighting then runs once per pixel,
+// not once per drawn fragment.
 // The channel table below is the only description of the layout: the attachments, the GLSL
 // output locations (GBUFFER_*_SLOT) and the debug views are all derived from it.
 #pragma once
+#include <iterator>
 #include <span>
 #include <string>
 
 #include "common/bindings.h"
+#include "draw_list.hpp"
 #include "render_graph.hpp"
 #include "scene.hpp"
 
@@ -40,14 +46,42 @@ struct GBufferOut {
   TexId channel(std::string_view name) const { return const_cast<GBufferOut*>(this)->channel(name); }
 };
 
+enum class ParallaxMode { Off = PARALLAX_OFF, Offset = PARALLAX_OFFSET, Occlusion = PARALLAX_OCCLUSION };
+const char* parallaxModeName(ParallaxMode m);
+
+struct GBufferSettings {
+  bool normalMapping = true;
+  bool specularMapping = true;
+  ParallaxMode parallax = ParallaxMode::Occlusion;
+  float anisotropy = 16.0f;  // the most the material sampler may use; 1 = off (clamped to the driver's)
+  bool culling = true;
+};
+
+struct GBufferStats {
+  size_t drawn = 0, culled = 0, drawCalls = 0;
+};
+
 class GBufferPass {
 public:
   GBufferPass();
   GBufferOut add(RenderGraph& graph, const FrameInputs& frame, std::span<const DrawItem> items);
+  GBufferSettings settings;
+  const GBufferStats& stats() const { return stats_; }  // of the last add()
 
 private:
+  void bindMaterial(const Material& m) const;
   gl::Program program_;
-  GLint uViewProj_, uModel_, uNormalMatrix_, uAlbedo_, uSpecular_, uShininess_, uChecker_;
+  static constexpr const char* kUniforms[] = {"u_viewProj", "u_instanceOffset", "u_cameraPos", "u_albedo", "u_specular",
+                                              "u_shininess", "u_checker", "u_maps", "u_normalEncoding", "u_normalScale",
+                                              "u_parallaxDepth", "u_parallaxMode"};
+  enum { ViewProj, InstanceOffset, CameraPos, Albedo, Specular, Shininess, Checker, Maps, NormalEncoding, NormalScale,
+         ParallaxDepth, ParallaxModeU };
+  GLint u_[std::size(kUniforms)];
+  gl::Sampler sampler_;
+  InstanceBuffer instances_{"GBuffer.Instances"};
+  GpuTexture white_, flatNormal_;  // stand-ins for the maps a material lacks
+  float maxAnisotropy_;
+  GBufferStats stats_;
 };
 
 }  // namespace ew

@@ -10,7 +10,11 @@ namespace ew {
 LightingPass::LightingPass()
     : program_(buildProgram("Lighting.Program", {{GL_VERTEX_SHADER, "common/fullscreen.vert"},
                                                  {GL_FRAGMENT_SHADER, "lighting/lighting.frag"}})),
-      shadowSampler_(gl::createSampler("Lighting.ShadowSampler")) {
+      shadowSampler_(gl::createSampler("Lighting.ShadowSampler")),
+      noShadow_(gl::createTexture(GL_TEXTURE_2D, "Lighting.NoShadow")) {
+  const float one = 1.0f;
+  glTextureStorage2D(noShadow_.id(), 1, GL_DEPTH_COMPONENT32F, 1, 1);
+  glTextureSubImage2D(noShadow_.id(), 0, 0, 0, 1, 1, GL_DEPTH_COMPONENT, GL_FLOAT, &one);
   for (size_t i = 0; i < std::size(kUniforms); ++i) uniforms_[i] = requireUniform(program_, kUniforms[i]);
   const GLuint s = shadowSampler_.id();
   glSamplerParameteri(s, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
@@ -32,7 +36,7 @@ TexId LightingPass::add(RenderGraph& graph, const GBufferOut& g, TexId shadow, c
   glDisable(GL_BLEND);
 
   for (const auto& c : kGBufferChannels) glBindTextureUnit(static_cast<GLuint>(c.binding), graph.glName(g.channel(c.name)));
-  glBindTextureUnit(TEX_SHADOW_DEPTH, graph.glName(shadow));
+  glBindTextureUnit(TEX_SHADOW_DEPTH, shadow.valid() ? graph.glName(shadow) : noShadow_.id());
   glBindSampler(TEX_SHADOW_DEPTH, shadowSampler_.id());
 
   const GLuint p = program_.id();

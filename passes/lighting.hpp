@@ -18,6 +18,7 @@ struct LightingSettings {
 class LightingPass {
 public:
   LightingPass();
+  // Without a shadow map (invalid `shadow`: shadows switched off) everything is lit.
   TexId add(RenderGraph& graph, const GBufferOut& gbuffer, TexId shadow, const FrameInputs& frame);
   LightingSettings settings;
   GLuint shadowSampler() const { return shadowSampler_.id(); }  // for tests of the PCF lookup
@@ -30,6 +31,7 @@ private:
                                               "u_shadowBias", "u_normalOffset"};
   GLint uniforms_[std::size(kUniforms)];
   gl::Sampler shadowSampler_;
+  gl::Texture noShadow_;  // 1x1 at depth 1: nothing in front of anything
   FullscreenTriangle triangle_{"Lighting.Triangle"};
 };
 

@@ -10,7 +10,12 @@ TonemapPass::TonemapPass()
                                                 {GL_FRAGMENT_SHADER, "tonemap/tonemap.frag"}})),
       uExposure_(requireUniform(program_, "u_exposure")),
       uBloomStrength_(requireUniform(program_, "u_bloomStrength")),
-      uOperator_(requireUniform(program_, "u_operator")) {}
+      uOperator_(requireUniform(program_, "u_operator")),
+      noBloom_(gl::createTexture(GL_TEXTURE_2D, "Tonemap.NoBloom")) {
+  const float black[4] = {0, 0, 0, 1};
+  glTextureStorage2D(noBloom_.id(), 1, GL_RGBA16F, 1, 1);
+  glTextureSubImage2D(noBloom_.id(), 0, 0, 0, 1, 1, GL_RGBA, GL_FLOAT, black);
+}
 
 TexId TonemapPass::add(RenderGraph& graph, TexId hdr, TexId bloom) {
   auto scope = graph.pass("Tonemap");
@@ -22,10 +27,10 @@ TexId TonemapPass::add(RenderGraph& graph, TexId hdr, TexId bloom) {
   glDisable(GL_BLEND);
   const GLuint p = program_.id();
   glProgramUniform1f(p, uExposure_, settings.exposure);
-  glProgramUniform1f(p, uBloomStrength_, settings.bloomStrength);
+  glProgramUniform1f(p, uBloomStrength_, bloom.valid() ? settings.bloomStrength : 0.0f);
   glProgramUniform1i(p, uOperator_, static_cast<int>(settings.op));
   glBindTextureUnit(TEX_SOURCE, graph.glName(hdr));
-  glBindTextureUnit(TEX_BLOOM, graph.glName(bloom));
+  glBindTextureUnit(TEX_BLOOM, bloom.valid() ? graph.glName(bloom) : noBloom_.id());
   glUseProgram(p);
   triangle_.draw();
   return ldr;

@@ -17,6 +17,7 @@ struct TonemapSettings {
 class TonemapPass {
 public:
   TonemapPass();
+  // Without bloom (invalid `bloom`: bloom switched off) the frame is tonemapped as it is.
   TexId add(RenderGraph& graph, TexId hdr, TexId bloom);
   TonemapSettings settings;
 
@@ -24,6 +25,7 @@ private:
   gl::Program program_;
   GLint uExposure_, uBloomStrength_, uOperator_;
   FullscreenTriangle triangle_{"Tonemap.Triangle"};
+  gl::Texture noBloom_;  // 1x1 black
 };
 
 }  // namespace ew

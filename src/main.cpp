@@ -64,8 +64,8 @@ void placeModel(ew::Scene& scene, const std::string& path) {
   if (!ew::loadMeshFile(path, file, error)) throw std::runtime_error(error);
   scene.meshes.push_back(std::make_unique<ew::GpuMesh>(file.mesh, "Mesh.Model"));
   scene.items.erase(scene.items.begin() + 1, scene.items.begin() + 3);
-  const ew::Material stone{{0.55f, 0.52f, 0.48f}, 0.35f, 48.0f, 0.0f};
-  scene.items.push_back({scene.meshes.back().get(), glm::mat4(1.0f), stone});
+  scene.materials.push_back(std::make_unique<ew::Material>(ew::Material{"model", {0.55f, 0.52f, 0.48f}, 0.35f, 48.0f}));
+  scene.items.push_back({scene.meshes.back().get(), glm::mat4(1.0f), scene.materials.back().get()});
   const ew::BoundingSphere& b = file.bounds;
   scene.camera.target = b.center;
   scene.camera.position = b.center + glm::normalize(glm::vec3(0.9f, 0.35f, 1.0f)) * (b.radius * 2.1f);

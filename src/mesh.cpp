@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <array>
+#include <stdexcept>
 #include <string>
 
 #include "common/bindings.h"
+#include "mesh_format.hpp"
 
 namespace ew {
 
@@ -126,31 +128,56 @@ MeshData makeSphere(float radius, int slices, int stacks) {
   return m;
 }
 
-GpuMesh::GpuMesh(const MeshData& data, std::string_view name)
-    : vao_(gl::createVertexArray(std::string(name) + ".VAO")),
-      vertices_(gl::createBuffer(std::string(name) + ".Vertices")),
-      indices_(gl::createBuffer(std::string(name) + ".Indices")),
+GpuMesh::GpuMesh(const MeshData& data, std::string_view name, bool animated)
+    : GpuMesh(data, name, animated, computeBoundingSphere(data.vertices), computeAabb(data.vertices)) {}
+
+GpuMesh::GpuMesh(const MeshData& data, std::string_view name, bool animated, const BoundingSphere& bounds, const Aabb& box)
+    : name_(name),
+      vao_(gl::createVertexArray(name_ + ".VAO")),
+      vertices_(gl::createBuffer(name_ + ".Vertices")),
+      indices_(gl::createBuffer(name_ + ".Indices")),
       indexCount_(static_cast<GLsizei>(data.indices.size())),
-      bounds_(computeBoundingSphere(data.vertices)),
-      box_(computeAabb(data.vertices)) {
+      vertexCount_(data.vertices.size()),
+      bounds_(bounds),
+      box_(box) {
+  const GLuint vao = vao_.id();
   glNamedBufferStorage(vertices_.id(), static_cast<GLsizeiptr>(data.vertices.size() * sizeof(Vertex)), data.vertices.data(), 0);
   glNamedBufferStorage(indices_.id(), static_cast<GLsizeiptr>(data.indices.size() * sizeof(uint32_t)), data.indices.data(), 0);
-  glVertexArrayVertexBuffer(vao_.id(), 0, vertices_.id(), 0, sizeof(Vertex));
-  glVertexArrayElementBuffer(vao_.id(), indices_.id());
-  const auto attrib = [&](GLuint loc, GLint size, GLuint offset) {
-    glEnableVertexArrayAttrib(vao_.id(), loc);
-    glVertexArrayAttribFormat(vao_.id(), loc, size, GL_FLOAT, GL_FALSE, offset);
-    glVertexArrayAttribBinding(vao_.id(), loc, 0);
+  glVertexArrayVertexBuffer(vao, 0, vertices_.id(), 0, sizeof(Vertex));
+  glVertexArrayElementBuffer(vao, indices_.id());
+  const auto attrib = [&](GLuint loc, GLint size, GLuint offset, GLuint binding) {
+    glEnableVertexArrayAttrib(vao, loc);
+    glVertexArrayAttribFormat(vao, loc, size, GL_FLOAT, GL_FALSE, offset);
+    glVertexArrayAttribBinding(vao, loc, binding);
   };
-  attrib(ATTR_POSITION, 3, offsetof(Vertex, position));
-  attrib(ATTR_NORMAL, 3, offsetof(Vertex, normal));
-  attrib(ATTR_TANGENT, 4, offsetof(Vertex, tangent));
-  attrib(ATTR_UV, 2, offsetof(Vertex, uv));
+  attrib(ATTR_UV, 2, offsetof(Vertex, uv), 0);
+  attrib(ATTR_HANDEDNESS, 1, offsetof(Vertex, tangent) + 12, 0);
+  if (animated) {
+    animatedVertices_ = gl::createBuffer(name_ + ".AnimatedVertices");
+    std::vector<KeyVertex> rest(data.vertices.size());
+    for (size_t i = 0; i < rest.size(); ++i)
+      rest[i] = {data.vertices[i].position, data.vertices[i].normal, glm::vec3(data.vertices[i].tangent)};
+    glNamedBufferStorage(animatedVertices_.id(), static_cast<GLsizeiptr>(rest.size() * sizeof(KeyVertex)), rest.data(),
+                         GL_DYNAMIC_STORAGE_BIT);
+    glVertexArrayVertexBuffer(vao, 1, animatedVertices_.id(), 0, sizeof(KeyVertex));
+    attrib(ATTR_POSITION, 3, offsetof(KeyVertex, position), 1);
+    attrib(ATTR_NORMAL, 3, offsetof(KeyVertex, normal), 1);
+    attrib(ATTR_TANGENT, 3, offsetof(KeyVertex, tangent), 1);
+  } else {
+    attrib(ATTR_POSITION, 3, offsetof(Vertex, position), 0);
+    attrib(ATTR_NORMAL, 3, offsetof(Vertex, normal), 0);
+    attrib(ATTR_TANGENT, 3, offsetof(Vertex, tangent), 0);
+  }
 }
 
-void GpuMesh::draw() const {
+void GpuMesh::drawInstanced(GLsizei instances) const {
   glBindVertexArray(vao_.id());
-  glDrawElements(GL_TRIANGLES, indexCount_, GL_UNSIGNED_INT, nullptr);
+  glDrawElementsInstanced(GL_TRIANGLES, indexCount_, GL_UNSIGNED_INT, nullptr, instances);
+}
+
+void GpuMesh::update(std::span<const KeyVertex> v) const {
+  if (!animatedVertices_ || v.size() != vertexCount_) throw std::logic_error("mesh '" + name_ + "': no animated stream of that size");
+  glNamedBufferSubData(animatedVertices_.id(), 0, static_cast<GLsizeiptr>(v.size_bytes()), v.data());
 }
 
 }  // namespace ew

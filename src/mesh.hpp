@@ -5,6 +5,8 @@
 #include <glm/glm.hpp>
 
 #include <cstdint>
+#include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -42,18 +44,32 @@ BoundingSphere placeBounds(const BoundingSphere& sphere, const Aabb& box, const 
 MeshData makeBox(glm::vec3 halfExtent, bool inward = false);
 MeshData makeSphere(float radius, int slices, int stacks);
 
+struct KeyVertex;
+
+// A mesh in GPU buffers. An animated one streams position, normal and tangent from a second,
+// dynamic buffer (KeyVertex[], written by update()), and keeps uv and handedness in the static one.
 class GpuMesh {
 public:
-  GpuMesh(const MeshData& data, std::string_view name);
-  void draw() const;
+  GpuMesh(const MeshData& data, std::string_view name, bool animated = false);
+  // Bounds to use instead of the vertices' own: an animated mesh's must hold every pose.
+  GpuMesh(const MeshData& data, std::string_view name, bool animated, const BoundingSphere& bounds, const Aabb& box);
+  void draw() const { drawInstanced(1); }
+  void drawInstanced(GLsizei instances) const;
+  // The animated stream: vertexCount() vertices.
+  void update(std::span<const KeyVertex> vertices) const;
   const BoundingSphere& bounds() const { return bounds_; }
   const Aabb& box() const { return box_; }
   GLsizei indexCount() const { return indexCount_; }
+  size_t vertexCount() const { return vertexCount_; }
+  bool animated() const { return static_cast<bool>(animatedVertices_); }
+  const std::string& name() const { return name_; }
 
 private:
+  std::string name_;
   gl::VertexArray vao_;
-  gl::Buffer vertices_, indices_;
+  gl::Buffer vertices_, indices_, animatedVertices_;
   GLsizei indexCount_ = 0;
+  size_t vertexCount_ = 0;
   BoundingSphere bounds_;
   Aabb box_;
 };

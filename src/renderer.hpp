@@ -1,6 +1,10 @@
 // The frame, in order: Shadow -> GBuffer -> Lighting -> Bloom -> Tonemap -> Overlay. The
-// renderer owns the passes and the graph; one call renders one frame at the size asked for.
+// renderer owns the passes and the graph, and the effect switches: it applies them to the passes
+// before each frame, so a switch is one field here, whatever pass it reaches.
 #pragma once
+#include <string>
+#include <string_view>
+
 #include "bloom.hpp"
 #include "gbuffer.hpp"
 #include "lighting.hpp"
@@ -10,15 +14,40 @@
 
 namespace ew {
 
+// Every effect of the original, each of which can be turned off (the tour shows before and after).
+struct Effects {
+  bool normalMapping = true;
+  bool specularMapping = true;
+  ParallaxMode parallax = ParallaxMode::Occlusion;
+  bool anisotropic = true;
+  bool culling = true;
+  bool animation = true;
+  bool bloom = true;
+  bool shadows = true;
+};
+
+// The switches by name, as flags and keys use them: "normal-map", "specular-map", "parallax",
+// "pom", "aniso", "culling", "animation", "bloom", "shadows". Turning "pom" off leaves the
+// original's offset parallax; turning "parallax" off leaves none.
+inline constexpr const char* kEffectNames[] = {"normal-map", "specular-map", "parallax", "pom", "aniso",
+                                               "culling",    "animation",    "bloom",    "shadows"};
+bool effectEnabled(const Effects& e, std::string_view name);
+// Returns false for an unknown name.
+bool setEffect(Effects& e, std::string_view name, bool on);
+// "normal-map on, specular-map off, ..." for the overlay and --stats.
+std::string describeEffects(const Effects& e);
+
 class Renderer {
 public:
   explicit Renderer(gl::Profiler::Mode timing);
-  // Renders one frame; returns the image to show: Overlay.LDR with an overlay, else Tonemap.LDR.
-  // Returns an invalid TexId (and draws nothing) when the size is 0 either way (a minimised window).
-  TexId render(const Scene& scene, const Camera& camera, int width, int height, const ImDrawData* overlay);
+  // Renders one frame at `seconds` (the animation's clock); returns the image to show:
+  // Overlay.LDR with an overlay, else Tonemap.LDR. Returns an invalid TexId (and draws nothing)
+  // when the size is 0 either way (a minimised window).
+  TexId render(Scene& scene, const Camera& camera, int width, int height, const ImDrawData* overlay, double seconds = 0.0);
   // Copies the image render() returned to the default framebuffer (the window).
   void present(TexId ldr, int windowWidth, int windowHeight);
 
+  Effects effects;
   RenderGraph graph;
   ShadowPass shadow;
   GBufferPass gbuffer;

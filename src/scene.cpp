@@ -9,15 +9,33 @@ namespace ew {
 glm::mat4 Camera::view() const { return glm::lookAt(position, target, glm::vec3(0, 1, 0)); }
 glm::mat4 Camera::proj(float aspect) const { return glm::perspective(fovY, aspect, nearZ, farZ); }
 
-BoundingSphere worldBounds(const DrawItem& item) {
-  return placeBounds(item.mesh->bounds(), item.mesh->box(), item.model);
-}
+BoundingSphere worldBounds(const DrawItem& item) { return placeBounds(item.mesh->bounds(), item.mesh->box(), item.model); }
 
 std::vector<BoundingSphere> Scene::shadowCasters() const {
   std::vector<BoundingSphere> out;
   for (const DrawItem& item : items)
     if (item.castsShadow) out.push_back(worldBounds(item));
   return out;
+}
+
+void Scene::animate(double seconds, bool sse) {
+  for (AnimatedMesh& a : animated) {
+    a.pose.resize(a.track.vertexCount());
+    sse ? a.track.evaluate(seconds, a.pose) : a.track.evaluateScalar(seconds, a.pose);
+    a.mesh->update(a.pose);
+  }
+}
+
+size_t Scene::textureBytes() const {
+  size_t n = 0;
+  for (const auto& t : textures) n += t->gpuBytes();
+  return n;
+}
+
+size_t Scene::textureRgba8Bytes() const {
+  size_t n = 0;
+  for (const auto& t : textures) n += t->rgba8Bytes();
+  return n;
 }
 
 std::vector<MeshData> testSceneMeshes() {
@@ -32,11 +50,14 @@ Scene makeTestScene() {
   const char* names[] = {"Mesh.Room", "Mesh.Cube", "Mesh.Sphere"};
   for (size_t i = 0; i < cpu.size(); ++i) s.meshes.push_back(std::make_unique<GpuMesh>(cpu[i], names[i]));
   const GpuMesh *room = s.meshes[0].get(), *cube = s.meshes[1].get(), *sphere = s.meshes[2].get();
-
-  const Material stone{{0.62f, 0.58f, 0.52f}, 0.15f, 24.0f, 1.0f};
-  const Material plaster{{0.55f, 0.55f, 0.58f}, 0.1f, 16.0f, 0.0f};
-  const Material gold{{1.0f, 0.71f, 0.29f}, 1.0f, 96.0f, 0.0f};
-  const Material bronze{{0.55f, 0.33f, 0.18f}, 0.8f, 64.0f, 0.0f};
+  const auto material = [&s](Material m) {
+    s.materials.push_back(std::make_unique<Material>(std::move(m)));
+    return s.materials.back().get();
+  };
+  const Material* stone = material({"stone", {0.62f, 0.58f, 0.52f}, 0.15f, 24.0f, 1.0f});
+  const Material* plaster = material({"plaster", {0.55f, 0.55f, 0.58f}, 0.1f, 16.0f, 0.0f});
+  const Material* gold = material({"gold", {1.0f, 0.71f, 0.29f}, 1.0f, 96.0f, 0.0f});
+  const Material* bronze = material({"bronze", {0.55f, 0.33f, 0.18f}, 0.8f, 64.0f, 0.0f});
   const auto at = [](glm::vec3 p, glm::vec3 size) { return glm::scale(glm::translate(glm::mat4(1), p), size); };
 
   s.items.push_back({room, at({0, 3, 0}, glm::vec3(1)), stone, false});
@@ -52,6 +73,85 @@ Scene makeTestScene() {
   s.ambient = glm::vec3(0.06f);
   s.camera.position = {7.5f, 3.2f, 5.5f};
   s.camera.target = {0.0f, 0.8f, 0.0f};
+  return s;
+}
+
+namespace {
+Aabb placedBox(const Aabb& b, const glm::mat4& m) {
+  Aabb out{glm::vec3(1e30f), glm::vec3(-1e30f)};
+  for (int i = 0; i < 8; ++i) {
+    const glm::vec3 p(m * glm::vec4(i & 1 ? b.max.x : b.min.x, i & 2 ? b.max.y : b.min.y, i & 4 ? b.max.z : b.min.z, 1.0f));
+    out.min = glm::min(out.min, p);
+    out.max = glm::max(out.max, p);
+  }
+  return out;
+}
+}  // namespace
+
+Scene makeScene(SceneData&& data, std::string name) {
+  Scene s;
+  s.name = std::move(name);
+  s.warnings = std::move(data.warnings);
+  for (const ImageData& img : data.images) s.textures.push_back(std::make_unique<GpuTexture>(img, "Texture." + img.name));
+  const auto texture = [&s](int i) { return i < 0 ? nullptr : s.textures[static_cast<size_t>(i)].get(); };
+  for (const MaterialData& m : data.materials) {
+    auto mat = std::make_unique<Material>();
+    mat->name = m.name;
+    mat->albedo = glm::vec3(m.baseColor);
+    mat->specular = m.specular;
+    mat->shininess = m.shininess;
+    mat->albedoMap = texture(m.albedoImage);
+    mat->normalMap = texture(m.normalImage);
+    mat->specularMap = texture(m.specularImage);
+    mat->heightMap = texture(m.heightImage);
+    mat->normalIsDxt5nm = m.normalIsDxt5nm;
+    mat->normalScale = m.normalScale;
+    mat->parallaxDepth = m.parallaxDepth;
+    s.materials.push_back(std::move(mat));
+  }
+  std::vector<std::vector<const GpuMesh*>> meshes(data.meshes.size());
+  for (size_t g = 0; g < data.meshes.size(); ++g)
+    for (size_t p = 0; p < data.meshes[g].primitives.size(); ++p) {
+      PrimitiveData& prim = data.meshes[g].primitives[p];
+      const bool animated = !prim.keyframes.empty();
+      const std::string label = "Mesh." + data.meshes[g].name + (data.meshes[g].primitives.size() > 1 ? "." + std::to_string(p) : "");
+      s.meshes.push_back(std::make_unique<GpuMesh>(prim.mesh, label, animated, prim.bounds, prim.box));
+      meshes[g].push_back(s.meshes.back().get());
+      if (animated) s.animated.push_back({s.meshes.back().get(), KeyframeTrack(std::move(prim.keyframes)), {}});
+    }
+  bool shell = false;
+  Aabb room{glm::vec3(1e30f), glm::vec3(-1e30f)};
+  for (const InstanceData& inst : data.instances) {
+    const MeshGroupData& group = data.meshes[static_cast<size_t>(inst.mesh)];
+    for (size_t p = 0; p < group.primitives.size(); ++p) {
+      const PrimitiveData& prim = group.primitives[p];
+      s.items.push_back({meshes[static_cast<size_t>(inst.mesh)][p], inst.world,
+                         s.materials[static_cast<size_t>(prim.material)].get(), !group.roomShell});
+      if (group.roomShell) {
+        shell = true;
+        const Aabb b = placedBox(prim.box, inst.world);
+        room = {glm::min(room.min, b.min), glm::max(room.max, b.max)};
+      }
+    }
+  }
+  s.room = shell ? room : data.bounds;
+  s.light = data.lights.front();
+  if (data.lights.size() > 1)
+    s.warnings.push_back(std::to_string(data.lights.size()) + " lights: the renderer lights with the first, '" +
+                         std::string("light 0") + "'");
+  // Framing: inside a room, from high in a corner across the hall; else from outside the bounds.
+  const glm::vec3 centre = (s.room.min + s.room.max) * 0.5f, extent = s.room.max - s.room.min;
+  if (shell) {
+    s.camera.position = {s.room.max.x - 0.08f * extent.x, s.room.min.y + 0.72f * extent.y, s.room.max.z - 0.1f * extent.z};
+    s.camera.target = {centre.x - 0.1f * extent.x, s.room.min.y + 0.1f * extent.y, centre.z - 0.05f * extent.z};
+    s.camera.farZ = 2.0f * glm::length(extent);
+  } else {
+    const float radius = std::max(0.5f * glm::length(extent), 1e-3f);
+    s.camera.target = centre;
+    s.camera.position = centre + glm::normalize(glm::vec3(0.8f, 0.5f, 1.0f)) * (radius / std::sin(0.5f * s.camera.fovY) * 1.05f);
+    s.camera.nearZ = std::max(radius * 0.01f, 1e-4f);
+    s.camera.farZ = radius * 6.0f;
+  }
   return s;
 }
 

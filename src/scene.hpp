@@ -1,5 +1,7 @@
-// What a frame draws: meshes placed with materials, one point light, the room's bounds and a
-// camera. makeTestScene() builds the foundation's test room until the museum assets exist.
+// What a frame draws: meshes placed with materials (instances of the same mesh and material are
+// drawn together), the animated meshes' keyframes, one point light, the room or the scene's
+// bounds, and a camera. Scenes come from a glTF file through SceneData (makeScene: the museum,
+// or any user file) or are built in code (makeTestScene: the test room the pass tests use).
 #pragma once
 #include <glm/glm.hpp>
 
@@ -7,28 +9,37 @@
 #include <string>
 #include <vector>
 
+#include "animation.hpp"
 #include "mesh.hpp"
+#include "scene_data.hpp"
 #include "shading.hpp"
+#include "texture.hpp"
 
 namespace ew {
 
 struct Material {
-  glm::vec3 albedo{0.8f};  // linear RGB
-  float specular = 0.2f;   // scales the specular term
+  std::string name;
+  glm::vec3 albedo{0.8f};   // linear RGB; multiplies the albedo map
+  float specular = 0.2f;    // scales the specular term; multiplies the specular map
   float shininess = 32.0f;  // Blinn-Phong exponent, 1..255
-  float checker = 0.0f;     // procedural checker cells per uv unit (metres); 0 = plain
+  float checker = 0.0f;     // procedural checker cells per uv unit (the test room); 0 = plain
+  // Maps; null where the material has none.
+  const GpuTexture *albedoMap = nullptr, *normalMap = nullptr, *specularMap = nullptr, *heightMap = nullptr;
+  bool normalIsDxt5nm = false;  // x in alpha, y in green, z rebuilt; else xyz in rgb
+  float normalScale = 1.0f;     // scales the map's x and y
+  float parallaxDepth = 0.0f;   // of the height map, in uv units; 0 = no parallax
 };
 
 struct DrawItem {
   const GpuMesh* mesh = nullptr;
   glm::mat4 model{1.0f};
-  Material material;
+  const Material* material = nullptr;
   // False for a closed room's own shell: seen from a light inside it, it shadows nothing of
   // itself, so it is neither drawn into the shadow map nor counted in the shadow frustum's fit.
   bool castsShadow = true;
 };
 
-// The mesh's bounding sphere placed by the item's model matrix (radius scaled by its largest axis).
+// The mesh's bounding sphere placed by the item's model matrix (placeBounds).
 BoundingSphere worldBounds(const DrawItem& item);
 
 struct Camera {
@@ -40,15 +51,31 @@ struct Camera {
   glm::mat4 proj(float aspect) const;
 };
 
+// A mesh whose vertices follow keyframes.
+struct AnimatedMesh {
+  const GpuMesh* mesh = nullptr;
+  KeyframeTrack track;
+  std::vector<KeyVertex> pose;  // scratch for the blended vertices
+};
+
 struct Scene {
   std::string name;
   std::vector<std::unique_ptr<GpuMesh>> meshes;
+  std::vector<std::unique_ptr<GpuTexture>> textures;
+  std::vector<std::unique_ptr<Material>> materials;
   std::vector<DrawItem> items;
+  std::vector<AnimatedMesh> animated;
   PointLight light;
   glm::vec3 ambient{0.03f};
-  Aabb room;
+  Aabb room;  // the receivers: the room's box, or the scene's bounds
   Camera camera;
+  std::vector<std::string> warnings;  // from the loader, one line each
+
   std::vector<BoundingSphere> shadowCasters() const;
+  // Poses every animated mesh at `seconds` (SSE, or the scalar reference) and uploads it.
+  void animate(double seconds, bool sse = true);
+  size_t textureBytes() const;       // on the GPU, as the driver reports it
+  size_t textureRgba8Bytes() const;  // the same textures as uncompressed RGBA8
 };
 
 // The test room's meshes on the CPU, in the order of Scene::meshes: the room (inward box), the unit
@@ -58,6 +85,11 @@ std::vector<MeshData> testSceneMeshes();
 // A closed 20 x 6 x 14 m room with a gold sphere on a block in the middle, blocks, spheres and a
 // pillar around it, and the light 1.5 m under the ceiling above the centre.
 Scene makeTestScene();
+
+// Uploads a loaded scene: a mesh per primitive, a texture per image, the materials, an item per
+// primitive of every instance. The first light is the scene's (the renderer has one); the
+// camera looks at the bounds' centre from outside them.
+Scene makeScene(SceneData&& data, std::string name);
 
 // Everything one frame's passes read besides the draw list.
 struct FrameInputs {

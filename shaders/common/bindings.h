@@ -3,11 +3,23 @@
 #ifndef EW_BINDINGS_H
 #define EW_BINDINGS_H
 
-// Mesh vertex attributes (src/mesh.hpp: Vertex).
+// Mesh vertex attributes (src/mesh.hpp: Vertex). The tangent's handedness is an attribute of its
+// own, so an animated mesh can stream position, normal and tangent from one buffer (KeyVertex)
+// and keep handedness and uv in the static one.
 #define ATTR_POSITION 0
 #define ATTR_NORMAL 1
 #define ATTR_TANGENT 2
 #define ATTR_UV 3
+#define ATTR_HANDEDNESS 4
+
+// Per-instance transforms of the geometry and shadow passes (shader storage buffer).
+#define SSBO_INSTANCES 0
+
+// Material maps of the geometry pass.
+#define TEX_MATERIAL_ALBEDO 5
+#define TEX_MATERIAL_NORMAL 6
+#define TEX_MATERIAL_SPECULAR 7
+#define TEX_MATERIAL_HEIGHT 8
 
 // Lighting pass inputs.
 #define TEX_GBUFFER_ALBEDO 0
@@ -29,6 +41,22 @@
 // GBuffer.Specular's green channel holds shininess / SHININESS_SCALE in 8 bits, so every integer
 // exponent from 1 to 255 is stored exactly.
 #define SHININESS_SCALE 255.0
+
+// Which maps the geometry pass samples (GBufferPass sets the bits a material has and the effect
+// switches allow).
+#define MAP_ALBEDO 1
+#define MAP_NORMAL 2
+#define MAP_SPECULAR 4
+#define MAP_HEIGHT 8
+
+// How a normal map stores its vector.
+#define NORMAL_RGB 0
+#define NORMAL_DXT5NM 1
+
+// Parallax modes (GBufferSettings::parallax).
+#define PARALLAX_OFF 0
+#define PARALLAX_OFFSET 1
+#define PARALLAX_OCCLUSION 2
 
 // Tonemap operators (TonemapSettings::Operator).
 #define TONEMAP_LINEAR 0

@@ -1,5 +1,7 @@
 #version 450 core
 #include "common/bindings.h"
+#include "common/normal_map.glsl"
+#include "common/parallax.glsl"
 // GBUFFER_*_SLOT come from the channel table in passes/gbuffer.hpp.
 layout(location = GBUFFER_ALBEDO_SLOT) out vec4 o_albedo;
 layout(location = GBUFFER_NORMAL_SLOT) out vec4 o_normal;
@@ -7,13 +9,25 @@ layout(location = GBUFFER_SPECULAR_SLOT) out vec4 o_specular;
 
 in vec3 v_position;
 in vec3 v_normal;
-in vec4 v_tangent;
+in vec3 v_tangent;
+in float v_handedness;
 in vec2 v_uv;
 
+layout(binding = TEX_MATERIAL_ALBEDO) uniform sampler2D t_albedoMap;
+layout(binding = TEX_MATERIAL_NORMAL) uniform sampler2D t_normalMap;
+layout(binding = TEX_MATERIAL_SPECULAR) uniform sampler2D t_specularMap;
+layout(binding = TEX_MATERIAL_HEIGHT) uniform sampler2D t_heightMap;
+
+uniform vec3 u_cameraPos;
 uniform vec3 u_albedo;
 uniform float u_specular;
 uniform float u_shininess;
 uniform float u_checker;  // cells per uv unit; 0 = plain
+uniform int u_maps;       // MAP_* bits: the maps to sample
+uniform int u_normalEncoding;
+uniform float u_normalScale;
+uniform float u_parallaxDepth;
+uniform int u_parallaxMode;
 
 // The interpolated normal, made unit; the triangle's own (facing the camera: back faces are
 // culled) when a mesh brings a zero or non-finite one, so no NaN reaches the G-buffer and from
@@ -26,14 +40,39 @@ vec3 surfaceNormal(vec3 n, vec3 face) {
 }
 
 void main() {
-  // Outside any branch: derivatives are only defined in uniform control flow.
+  // Outside any branch: derivatives are only defined in uniform control flow. The maps are all
+  // sampled with the derivatives of the unshifted uv, so the parallax shift cannot make a mip
+  // level jump at its discontinuities.
   vec3 face = cross(dFdx(v_position), dFdy(v_position));
+  vec2 dx = dFdx(v_uv), dy = dFdy(v_uv);
+
+  vec3 N = surfaceNormal(v_normal, face);
+  vec3 T = v_tangent - N * dot(N, v_tangent);
+  T = dot(T, T) > 1e-20 ? normalize(T) : normalize(cross(abs(N.y) < 0.9 ? vec3(0, 1, 0) : vec3(1, 0, 0), N));
+  vec3 B = (v_handedness < 0.0 ? -1.0 : 1.0) * cross(N, T);
+
+  // Parallax first: every map below is fetched at the shifted uv.
+  vec2 uv = v_uv;
+  if ((u_maps & MAP_HEIGHT) != 0 && u_parallaxMode != PARALLAX_OFF) {
+    vec3 V = normalize(u_cameraPos - v_position);
+    vec3 v = vec3(dot(V, T), dot(V, B), dot(V, N));
+    uv = u_parallaxMode == PARALLAX_OCCLUSION ? parallaxOcclusion(t_heightMap, uv, v, u_parallaxDepth, dx, dy)
+                                              : parallaxOffset(t_heightMap, uv, v, u_parallaxDepth, dx, dy);
+  }
+
   vec3 albedo = u_albedo;
+  if ((u_maps & MAP_ALBEDO) != 0) albedo *= textureGrad(t_albedoMap, uv, dx, dy).rgb;
   if (u_checker > 0.0) {
-    ivec2 cell = ivec2(floor(v_uv * u_checker));
+    ivec2 cell = ivec2(floor(uv * u_checker));
     albedo *= ((cell.x + cell.y) & 1) == 0 ? 1.0 : 0.55;
   }
+  float specular = u_specular;
+  if ((u_maps & MAP_SPECULAR) != 0) specular *= textureGrad(t_specularMap, uv, dx, dy).r;
+  if ((u_maps & MAP_NORMAL) != 0) {
+    vec3 n = decodeNormalMap(textureGrad(t_normalMap, uv, dx, dy), u_normalEncoding, u_normalScale);
+    N = normalize(T * n.x + B * n.y + N * n.z);
+  }
   o_albedo = vec4(albedo, 1.0);
-  o_normal = vec4(surfaceNormal(v_normal, face), 0.0);
-  o_specular = vec4(u_specular, u_shininess / SHININESS_SCALE, 0.0, 0.0);
+  o_normal = vec4(N, 0.0);
+  o_specular = vec4(specular, u_shininess / SHININESS_SCALE, 0.0, 0.0);
 }

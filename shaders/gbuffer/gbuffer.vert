@@ -1,24 +1,27 @@
 #version 450 core
 #include "common/bindings.h"
+#include "common/instances.glsl"
 layout(location = ATTR_POSITION) in vec3 a_position;
 layout(location = ATTR_NORMAL) in vec3 a_normal;
-layout(location = ATTR_TANGENT) in vec4 a_tangent;
+layout(location = ATTR_TANGENT) in vec3 a_tangent;
+layout(location = ATTR_HANDEDNESS) in float a_handedness;
 layout(location = ATTR_UV) in vec2 a_uv;
 
 uniform mat4 u_viewProj;
-uniform mat4 u_model;
-uniform mat3 u_normalMatrix;  // inverse transpose of the model matrix's upper 3x3
 
 out vec3 v_position;  // world space
 out vec3 v_normal;
-out vec4 v_tangent;
+out vec3 v_tangent;
+out float v_handedness;  // the bitangent's sign, a mirrored instance's flip included
 out vec2 v_uv;
 
 void main() {
-  v_normal = u_normalMatrix * a_normal;
-  v_tangent = vec4(mat3(u_model) * a_tangent.xyz, a_tangent.w);
-  v_uv = a_uv;
-  vec4 world = u_model * vec4(a_position, 1.0);
+  Instance inst = thisInstance();
+  vec4 world = inst.model * vec4(a_position, 1.0);
   v_position = world.xyz;
+  v_normal = mat3(inst.normal) * a_normal;
+  v_tangent = mat3(inst.model) * a_tangent;
+  v_handedness = a_handedness * inst.normal[3][3];
+  v_uv = a_uv;
   gl_Position = u_viewProj * world;
 }

@@ -1,6 +1,6 @@
 #version 450 core
 #include "common/bindings.h"
+#include "common/instances.glsl"
 layout(location = ATTR_POSITION) in vec3 a_position;
 uniform mat4 u_lightViewProj;
-uniform mat4 u_model;
-void main() { gl_Position = u_lightViewProj * u_model * vec4(a_position, 1.0); }
+void main() { gl_Position = u_lightViewProj * thisInstance().model * vec4(a_position, 1.0); }

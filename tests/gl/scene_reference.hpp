@@ -30,7 +30,7 @@ public:
       size_t m = 0;
       while (scene.meshes[m].get() != it.mesh) ++m;
       Item item;
-      item.material = it.material;
+      item.material = *it.material;
       item.castsShadow = it.castsShadow;
       item.bounds = worldBounds(it);
       const glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(it.model)));

@@ -25,7 +25,8 @@ TEST_F(GBufferInput, ZeroAndNonFiniteNormalsFallBackToTheFaceNormal) {
     for (Vertex& v : quad.vertices) v.normal = bad;
     const GpuMesh mesh(quad, "Test.BadNormals");
     const glm::mat4 model = glm::rotate(glm::mat4(1.0f), glm::radians(30.0f), glm::vec3(0, 1, 0));
-    const DrawItem item{&mesh, model, Material{}};
+    const Material plain;
+    const DrawItem item{&mesh, model, &plain};
 
     RenderGraph graph(gl::Profiler::Mode::CpuSync);
     graph.setFrameSize(W, H);

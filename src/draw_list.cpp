@@ -1,0 +1,52 @@
+#include "draw_list.hpp"
+
+#include <map>
+
+#include "common/bindings.h"
+
+namespace ew {
+
+InstanceTransform instanceTransform(const glm::mat4& model) {
+  const glm::mat3 m(model);
+  glm::mat4 normal(glm::transpose(glm::inverse(m)));
+  normal[3][3] = glm::determinant(m) < 0.0f ? -1.0f : 1.0f;  // a mirror flips the bitangent
+  return {model, normal};
+}
+
+DrawList buildDrawList(std::span<const DrawItem> items, const Frustum* frustum, const std::function<bool(const DrawItem&)>& keep) {
+  DrawList list;
+  std::map<std::pair<const GpuMesh*, const Material*>, size_t> batchOf;
+  std::vector<std::vector<const DrawItem*>> members;
+  for (const DrawItem& item : items) {
+    if (keep && !keep(item)) continue;
+    if (frustum && !intersects(*frustum, worldBounds(item))) {
+      ++list.culled;
+      continue;
+    }
+    const auto [it, fresh] = batchOf.try_emplace({item.mesh, item.material}, list.batches.size());
+    if (fresh) {
+      list.batches.push_back({item.mesh, item.material, 0, 0});
+      members.emplace_back();
+    }
+    members[it->second].push_back(&item);
+  }
+  for (size_t b = 0; b < list.batches.size(); ++b) {
+    list.batches[b].first = static_cast<uint32_t>(list.instances.size());
+    list.batches[b].count = static_cast<uint32_t>(members[b].size());
+    for (const DrawItem* item : members[b]) list.instances.push_back(instanceTransform(item->model));
+  }
+  return list;
+}
+
+void InstanceBuffer::upload(std::span<const InstanceTransform> instances) {
+  const size_t bytes = std::max<size_t>(instances.size_bytes(), sizeof(InstanceTransform));
+  if (bytes > capacity_) {
+    capacity_ = bytes * 2;
+    glNamedBufferData(buffer_.id(), static_cast<GLsizeiptr>(capacity_), nullptr, GL_DYNAMIC_DRAW);
+  }
+  if (!instances.empty()) glNamedBufferSubData(buffer_.id(), 0, static_cast<GLsizeiptr>(instances.size_bytes()), instances.data());
+}
+
+void InstanceBuffer::bind() const { glBindBufferBase(GL_SHADER_STORAGE_BUFFER, SSBO_INSTANCES, buffer_.id()); }
+
+}  // namespace ew
