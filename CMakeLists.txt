@@ -46,6 +46,7 @@ add_library(edelweiss_core STATIC
   src/file_io.cpp
   src/mesh_format.cpp
   src/dds.cpp
+  src/gltf_scene.cpp
   src/ui.cpp
   passes/shadow.cpp
   passes/gbuffer.cpp

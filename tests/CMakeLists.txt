@@ -6,8 +6,13 @@ add_executable(unit_tests
   unit/test_mesh.cpp
   unit/test_shader_preprocessor.cpp
   unit/test_formats.cpp
+  unit/test_gltf_scene.cpp
 )
 target_link_libraries(unit_tests PRIVATE edelweiss_core GTest::gtest_main)
+if(EDELWEISS_BAKE_ASSETS)
+  target_compile_definitions(unit_tests PRIVATE EDELWEISS_ASSET_DIR="${CMAKE_BINARY_DIR}/assets")
+  add_dependencies(unit_tests assets)
+endif()
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(bake_tests unit/test_bake.cpp)

@@ -169,6 +169,10 @@ void writeSceneGltf(const std::filesystem::path& layoutPath, const std::filesyst
     mat.extras = tinygltf::Value(tinygltf::Value::Object{{"specularTexture", tinygltf::Value(w.texture(name + "_specular.dds"))}});
     w.model.materials.push_back(mat);
     const int mesh = w.mesh(name, {w.primitive(f.mesh, static_cast<int>(w.model.materials.size() - 1))});
+    // The renderer loads this mesh from its .ewmesh (one read, with the keyframes glTF has no
+    // place for) instead of the accessors; the path is relative to the scene, as a URI is.
+    const std::string ewmesh = std::filesystem::relative(models / (name + ".ewmesh"), out.parent_path()).generic_string();
+    w.model.meshes[static_cast<size_t>(mesh)].extras = tinygltf::Value(tinygltf::Value::Object{{"ewmesh", tinygltf::Value(ewmesh)}});
     meshOf[name] = mesh;
     return mesh;
   };

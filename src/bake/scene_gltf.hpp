@@ -1,7 +1,8 @@
 // The museum as a glTF 2.0 scene, written with tinygltf: one mesh per baked model (positions,
 // normals, tangents, uv, indices in one .bin), shared by every node that places it, so a renderer
 // can instance it; materials point at the baked DDS maps through MSFT_texture_dds; the room is
-// a box seen from inside; the point light is a KHR_lights_punctual light.
+// a box seen from inside; the point light is a KHR_lights_punctual light. Each model's mesh names
+// its .ewmesh in extras.ewmesh (a path relative to the scene), which the renderer loads instead.
 #pragma once
 #include <filesystem>
 
