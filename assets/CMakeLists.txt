@@ -45,7 +45,7 @@ foreach(material floor walls ceiling)
   list(APPEND baked ${outputs})
 endforeach()
 
-add_custom_command(OUTPUT ${ASSET_OUT}/museum.gltf ${ASSET_OUT}/museum.bin
+add_custom_command(OUTPUT ${ASSET_OUT}/museum.gltf ${ASSET_OUT}/museum.bin ${ASSET_OUT}/museum_models.bin
   COMMAND edelweiss-bake scene ${CMAKE_CURRENT_SOURCE_DIR}/scene.json --models ${ASSET_OUT} --out ${ASSET_OUT}/museum.gltf
   DEPENDS edelweiss-bake ${CMAKE_CURRENT_SOURCE_DIR}/scene.json ${CMAKE_CURRENT_SOURCE_DIR}/materials/floor.json
           ${CMAKE_CURRENT_SOURCE_DIR}/materials/walls.json ${CMAKE_CURRENT_SOURCE_DIR}/materials/ceiling.json ${baked}

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <climits>
+#include <cstddef>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -230,6 +231,7 @@ private:
   GltfLoadOptions options_;
   tinygltf::Model model_;
   SceneData scene_;
+  std::string rewritten_;  // the document tinygltf parses when not the file's own (see precheck)
   std::string fsError_;  // the first refusal of the file callbacks, more telling than tinygltf's
   std::map<std::string, fs::path> buffers_;  // the paths tinygltf may read (as it spells them)
   std::set<std::string> warned_;
@@ -296,19 +298,18 @@ private:
     json doc = json::parse(glb.json.begin(), glb.json.end(), nullptr, false);
     if (doc.is_discarded()) throw Bad("not valid JSON");
     if (!doc.is_object()) throw Bad("the JSON is not an object");
-    const auto list = [&](const char* key) {
-      const auto it = doc.find(key);
-      if (it == doc.end()) return json::array();
-      if (!it->is_array()) throw Bad(std::string("'") + key + "' is not an array");
-      return *it;
+    const auto array = [&](const char* key) -> const json& {
+      if (doc.contains(key) && !doc[key].is_array()) throw Bad(std::string("'") + key + "' is not an array");
+      return list(doc, key);
     };
     const auto index = [](const json& o, const char* key, const std::string& what) {
       const auto it = o.find(key);
       if (it == o.end() || !it->is_number_unsigned()) throw Bad(what + "." + key + " is missing or not an unsigned integer");
       return it->get<uint64_t>();
     };
-    const json buffers = list("buffers"), views = list("bufferViews"), images = list("images");
+    const json &buffers = array("buffers"), &views = array("bufferViews"), &images = array("images");
     std::vector<uint64_t> bufferBytes;
+    std::vector<size_t> external;  // buffers in files of their own
     for (size_t i = 0; i < buffers.size(); ++i) {
       const std::string what = "buffer " + num(i);
       if (!buffers[i].is_object()) throw Bad(what + " is not an object");
@@ -330,6 +331,7 @@ private:
       std::string spelled = dir_.string();  // as tinygltf's JoinPath writes it
       if (spelled.back() != '/') spelled += '/';
       buffers_[spelled + decodeUri(u, what)] = p;
+      external.push_back(i);
     }
     for (size_t i = 0; i < images.size(); ++i) {
       const std::string what = "image " + num(i);
@@ -349,6 +351,74 @@ private:
       if (!mulAdd(1, offset, length, end) || end > bufferBytes[b])
         throw Bad(vw + " (of " + what + ") reads past the end of buffer " + num(b));
     }
+    if (glb.binBytes || options_.meshSource != MeshSource::Ewmesh) return;
+    // Buffer files only .ewmesh-backed meshes use are not read: tinygltf insists on every
+    // buffer's bytes, so each becomes a one-byte stand-in in the document it parses. Nothing
+    // reads an accessor into it in this mode; one that did would fail the bounds checks.
+    const std::set<uint64_t> needed = neededBuffers(doc, views);
+    bool changed = false;
+    for (size_t i : external)
+      if (!needed.count(i)) {
+        doc["buffers"][i] = {{"byteLength", 1}, {"uri", "data:application/octet-stream;base64,AA=="}};
+        changed = true;
+      }
+    if (changed) rewritten_ = doc.dump();
+  }
+
+  static const json& field(const json& o, const char* key) {
+    static const json none;
+    const auto it = o.is_object() ? o.find(key) : o.end();
+    return o.is_object() && it != o.end() ? *it : none;
+  }
+  static const json& list(const json& o, const char* key) {
+    static const json empty = json::array();
+    const json& v = field(o, key);
+    return v.is_array() ? v : empty;
+  }
+
+  // The buffers anything but an .ewmesh-backed mesh reads: other meshes, skins, animations,
+  // images. Every buffer when an extension this loader does not know might point into one.
+  static std::set<uint64_t> neededBuffers(const json& doc, const json& views) {
+    std::set<uint64_t> all, accessors, viewsUsed, used;
+    for (uint64_t b = 0; b < list(doc, "buffers").size(); ++b) all.insert(b);
+    for (const char* key : {"extensionsUsed", "extensionsRequired"})
+      for (const json& e : list(doc, key))
+        if (!e.is_string() || (e != "KHR_lights_punctual" && e != "MSFT_texture_dds")) return all;
+    const auto use = [](std::set<uint64_t>& to, const json& v) {
+      if (v.is_number_unsigned()) to.insert(v.get<uint64_t>());
+    };
+    const auto useAll = [&](const json& attributes) {
+      if (attributes.is_object())
+        for (const json& a : attributes) use(accessors, a);
+    };
+    for (const json& m : list(doc, "meshes")) {
+      if (field(field(m, "extras"), "ewmesh").is_string() && list(m, "primitives").size() == 1) continue;
+      for (const json& p : list(m, "primitives")) {
+        use(accessors, field(p, "indices"));
+        useAll(field(p, "attributes"));
+        for (const json& t : list(p, "targets")) useAll(t);
+      }
+    }
+    for (const json& skin : list(doc, "skins")) use(accessors, field(skin, "inverseBindMatrices"));
+    for (const json& anim : list(doc, "animations"))
+      for (const json& sampler : list(anim, "samplers")) {
+        use(accessors, field(sampler, "input"));
+        use(accessors, field(sampler, "output"));
+      }
+    const json& accessorList = list(doc, "accessors");
+    for (uint64_t a : accessors) {
+      if (a >= accessorList.size()) return all;  // a bad reference: the checks after parsing name it
+      const json& acc = accessorList[a];
+      use(viewsUsed, field(acc, "bufferView"));
+      use(viewsUsed, field(field(field(acc, "sparse"), "indices"), "bufferView"));
+      use(viewsUsed, field(field(field(acc, "sparse"), "values"), "bufferView"));
+    }
+    for (const json& image : list(doc, "images")) use(viewsUsed, field(image, "bufferView"));
+    for (uint64_t v : viewsUsed) {
+      if (v >= views.size() || !field(views[v], "buffer").is_number_unsigned()) return all;
+      used.insert(field(views[v], "buffer").get<uint64_t>());
+    }
+    return used;
   }
 
   // tinygltf reads through these only the buffer files precheck allowed; images it is refused,
@@ -381,8 +451,9 @@ private:
     std::string err, warn;
     bool ok = false;
     try {
+      const std::string_view text = rewritten_.empty() ? glb.json : rewritten_;
       ok = binary ? gltf.LoadBinaryFromMemory(&model_, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()), dir_.string())
-                  : gltf.LoadASCIIFromString(&model_, &err, &warn, glb.json.data(), static_cast<unsigned>(glb.json.size()), dir_.string());
+                  : gltf.LoadASCIIFromString(&model_, &err, &warn, text.data(), static_cast<unsigned>(text.size()), dir_.string());
     } catch (const std::exception& e) {
       err = e.what();
     }
@@ -425,56 +496,76 @@ private:
     return a;
   }
 
-  // An attribute as floats, `components` per element: floats as they are, normalised integers
-  // mapped to [0, 1] or [-1, 1], other integers by value (KHR_mesh_quantization). Sparse
-  // substitutions applied; every value finite.
-  std::vector<float> readFloats(int index, int components, const std::string& role) {
-    const std::string what = "accessor " + std::to_string(index) + " (" + role + ")";
+  // A vertex attribute's accessor, checked (type, component type, where its elements lie)
+  // before anything is allocated for it.
+  struct Attribute {
+    const tinygltf::Accessor* a = nullptr;
+    std::string role, what;
+    const uint8_t* data = nullptr;  // element 0; null without a bufferView (zeros, then sparse)
+    uint64_t stride = 0, components = 0, componentBytes = 0;
+  };
+
+  Attribute attribute(int index, int components, const std::string& role) {
+    Attribute at;
+    at.role = role;
+    at.what = "accessor " + std::to_string(index) + " (" + role + ")";
     const tinygltf::Accessor& a = accessor(index, role);
+    at.a = &a;
     const int ct = a.componentType;
     if (ct != TINYGLTF_COMPONENT_TYPE_FLOAT && ct != TINYGLTF_COMPONENT_TYPE_BYTE && ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
         ct != TINYGLTF_COMPONENT_TYPE_SHORT && ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT)
-      throw Bad(what + " has component type " + std::to_string(ct) + ", not one a vertex attribute may have");
+      throw Bad(at.what + " has component type " + std::to_string(ct) + ", not one a vertex attribute may have");
     if (tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type)) != components)
-      throw Bad(what + " has " + std::to_string(tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type))) +
+      throw Bad(at.what + " has " + std::to_string(tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type))) +
                 " components per element, expected " + std::to_string(components));
-    const uint64_t cb = static_cast<uint64_t>(tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(ct)));
-    const uint64_t n = static_cast<uint64_t>(components);
-    const uint8_t* base = nullptr;
-    uint64_t stride = 0, total = 0;
-    if (a.bufferView >= 0) base = locate(a.bufferView, a.byteOffset, a.count, n * cb, true, stride, what);
-    else if (!a.sparse.isSparse) throw Bad(what + " has neither a bufferView nor sparse values");
-    if (!mulAdd(a.count, n, 0, total) || total > options_.maxFileBytes) throw Bad(what + " has too many elements");
-    std::vector<float> out(total, 0.0f);  // an accessor without a bufferView is zeros (spec)
-    const auto read = [&](const uint8_t* p, uint64_t stride, uint64_t count, auto&& target) {
-      for (uint64_t e = 0; e < count; ++e, p += stride) {
-        float* dst = target(e);
-        if (ct == TINYGLTF_COMPONENT_TYPE_FLOAT) std::memcpy(dst, p, n * 4);
+    at.components = static_cast<uint64_t>(components);
+    at.componentBytes = static_cast<uint64_t>(tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(ct)));
+    if (a.bufferView >= 0) at.data = locate(a.bufferView, a.byteOffset, a.count, at.components * at.componentBytes, true, at.stride, at.what);
+    else if (!a.sparse.isSparse) throw Bad(at.what + " has neither a bufferView nor sparse values");
+    return at;
+  }
+
+  // An attribute's `count` elements written to dst + e * dstStride (bytes) for element e:
+  // floats as they are, normalised integers mapped to [0, 1] or [-1, 1], other integers by
+  // value (KHR_mesh_quantization); zeros without a bufferView (spec); sparse substitutions
+  // applied; every value checked finite.
+  void readFloats(const Attribute& at, uint64_t count, uint8_t* dst, size_t dstStride) {
+    const tinygltf::Accessor& a = *at.a;
+    const std::string& what = at.what;
+    if (a.count != count) throw Bad(at.role + " has " + num(a.count) + " elements, POSITION " + num(count));
+    const int ct = a.componentType;
+    const uint64_t n = at.components, cb = at.componentBytes;
+    const auto read = [&](const uint8_t* p, uint64_t stride, uint64_t elements, auto&& target) {
+      float v[4];
+      for (uint64_t e = 0; e < elements; ++e, p += stride) {
+        if (ct == TINYGLTF_COMPONENT_TYPE_FLOAT) std::memcpy(v, p, n * 4);
         else
-          for (uint64_t c = 0; c < n; ++c) dst[c] = component(p + c * cb, ct, a.normalized);
+          for (uint64_t c = 0; c < n; ++c) v[c] = component(p + c * cb, ct, a.normalized);
+        if (!finite({v, n})) throw Bad(what + " holds a NaN or infinity (element " + num(e) + ")");
+        std::memcpy(dst + target(e) * dstStride, v, n * 4);
       }
     };
-    if (base) read(base, stride, a.count, [&](uint64_t e) { return out.data() + e * n; });
-    if (a.sparse.isSparse) {
-      const auto& s = a.sparse;
-      if (s.count < 1 || static_cast<uint64_t>(s.count) > a.count) throw Bad(what + " has a sparse count of " + std::to_string(s.count));
-      if (!isIndexType(s.indices.componentType)) throw Bad(what + " has sparse indices of component type " + std::to_string(s.indices.componentType));
-      if (s.indices.byteOffset < 0 || s.values.byteOffset < 0) throw Bad(what + " has a negative sparse byteOffset");
-      const uint64_t ib = static_cast<uint64_t>(tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(s.indices.componentType)));
-      const uint8_t* ip = locate(s.indices.bufferView, static_cast<uint64_t>(s.indices.byteOffset), static_cast<uint64_t>(s.count), ib,
-                                 false, stride, what + " sparse indices");
-      std::vector<uint32_t> at(static_cast<size_t>(s.count));
-      for (size_t k = 0; k < at.size(); ++k) {
-        at[k] = indexAt(ip + k * ib, s.indices.componentType);
-        if (at[k] >= a.count || (k > 0 && at[k] <= at[k - 1]))
-          throw Bad(what + " sparse index " + num(k) + " is " + num(at[k]) + ": not increasing or past the " + num(a.count) + " elements");
-      }
-      const uint8_t* vp = locate(s.values.bufferView, static_cast<uint64_t>(s.values.byteOffset), static_cast<uint64_t>(s.count), n * cb,
-                                 false, stride, what + " sparse values");
-      read(vp, stride, at.size(), [&](uint64_t k) { return out.data() + uint64_t(at[k]) * n; });
+    if (at.data) read(at.data, at.stride, a.count, [](uint64_t e) { return e; });
+    else
+      for (uint64_t e = 0; e < count; ++e) std::memset(dst + e * dstStride, 0, n * 4);
+    if (!a.sparse.isSparse) return;
+    uint64_t stride = 0;
+    const auto& s = a.sparse;
+    if (s.count < 1 || static_cast<uint64_t>(s.count) > a.count) throw Bad(what + " has a sparse count of " + std::to_string(s.count));
+    if (!isIndexType(s.indices.componentType)) throw Bad(what + " has sparse indices of component type " + std::to_string(s.indices.componentType));
+    if (s.indices.byteOffset < 0 || s.values.byteOffset < 0) throw Bad(what + " has a negative sparse byteOffset");
+    const uint64_t ib = static_cast<uint64_t>(tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(s.indices.componentType)));
+    const uint8_t* ip = locate(s.indices.bufferView, static_cast<uint64_t>(s.indices.byteOffset), static_cast<uint64_t>(s.count), ib,
+                               false, stride, what + " sparse indices");
+    std::vector<uint32_t> where(static_cast<size_t>(s.count));
+    for (size_t k = 0; k < where.size(); ++k) {
+      where[k] = indexAt(ip + k * ib, s.indices.componentType);
+      if (where[k] >= a.count || (k > 0 && where[k] <= where[k - 1]))
+        throw Bad(what + " sparse index " + num(k) + " is " + num(where[k]) + ": not increasing or past the " + num(a.count) + " elements");
     }
-    if (!finite(out)) throw Bad(what + " holds a NaN or infinity");
-    return out;
+    const uint8_t* vp = locate(s.values.bufferView, static_cast<uint64_t>(s.values.byteOffset), static_cast<uint64_t>(s.count), n * cb,
+                               false, stride, what + " sparse values");
+    read(vp, stride, where.size(), [&](uint64_t k) { return uint64_t(where[k]); });
   }
 
   std::vector<uint32_t> readIndices(int index, const std::string& role) {
@@ -576,24 +667,29 @@ private:
     for (const auto& [name, index] : gp.attributes)
       if (name == "COLOR_0") warnOnce("color", "vertex colours are not supported (ignored)");
       else if (name.rfind("JOINTS_", 0) == 0 || name.rfind("WEIGHTS_", 0) == 0) warnOnce("skin", "skins are not supported (drawn in the bind pose)");
-    const auto attribute = [&](const char* name) {
+    const auto index = [&](const char* name) {
       const auto it = gp.attributes.find(name);
       return it == gp.attributes.end() ? -1 : it->second;
     };
-    if (attribute("POSITION") < 0) {
+    if (index("POSITION") < 0) {
       warnOnce("noposition", what + " has no POSITION (primitives without one are skipped)");
       return false;
     }
-    const std::vector<float> pos = readFloats(attribute("POSITION"), 3, what + " POSITION");
-    const size_t n = pos.size() / 3;
-    const auto optional = [&](const char* name, int components) {
-      if (attribute(name) < 0) return std::vector<float>();
-      std::vector<float> v = readFloats(attribute(name), components, what + " " + name);
-      if (v.size() / static_cast<size_t>(components) != n)
-        throw Bad(what + " " + name + " has " + num(v.size() / static_cast<size_t>(components)) + " elements, POSITION " + num(n));
-      return v;
+    // Straight into the vertices, one attribute after the other.
+    const Attribute position = attribute(index("POSITION"), 3, what + " POSITION");
+    const uint64_t n = position.a->count;
+    if (n > std::min<uint64_t>(UINT32_MAX, options_.maxFileBytes / sizeof(Vertex))) throw Bad(what + " has too many vertices (" + num(n) + ")");
+    std::vector<Vertex>& vs = out.mesh.vertices;
+    vs.resize(n);
+    uint8_t* base = reinterpret_cast<uint8_t*>(vs.data());
+    readFloats(position, n, base + offsetof(Vertex, position), sizeof(Vertex));
+    const auto fill = [&](const char* name, int components, size_t offset) {
+      if (index(name) < 0) return false;
+      readFloats(attribute(index(name), components, what + " " + name), n, base + offset, sizeof(Vertex));
+      return true;
     };
-    const std::vector<float> nrm = optional("NORMAL", 3), tan = optional("TANGENT", 4), uv = optional("TEXCOORD_0", 2);
+    const bool hasNormal = fill("NORMAL", 3, offsetof(Vertex, normal)), hasTangent = fill("TANGENT", 4, offsetof(Vertex, tangent));
+    fill("TEXCOORD_0", 2, offsetof(Vertex, uv));
 
     std::vector<uint32_t> raw;
     if (gp.indices >= 0) {
@@ -620,20 +716,12 @@ private:
       return false;
     }
 
-    std::vector<Vertex>& vs = out.mesh.vertices;
-    vs.resize(n);
-    for (size_t i = 0; i < n; ++i) {
-      vs[i].position = glm::make_vec3(&pos[i * 3]);
-      vs[i].normal = nrm.empty() ? glm::vec3(0.0f) : glm::make_vec3(&nrm[i * 3]);
-      vs[i].tangent = tan.empty() ? glm::vec4(0.0f) : glm::make_vec4(&tan[i * 4]);
-      vs[i].uv = uv.empty() ? glm::vec2(0.0f) : glm::make_vec2(&uv[i * 2]);
-    }
     for (Vertex& v : vs)
-      if (!nrm.empty() && glm::dot(v.normal, v.normal) < 1e-12f) {
+      if (hasNormal && glm::dot(v.normal, v.normal) < 1e-12f) {
         warnOnce("zeronormal", what + " has zero-length normals (replaced by +z; more primitives may have them)");
         v.normal = glm::vec3(0, 0, 1);
       }
-    if (nrm.empty()) {
+    if (!hasNormal) {
       // Flat normals, as the glTF spec requires when NORMAL is missing: every triangle gets its
       // own three vertices with its face normal; the given tangents are to be ignored then too.
       std::vector<Vertex> flat(tri.size());
@@ -650,7 +738,7 @@ private:
       }
       vs = std::move(flat);
     }
-    if (tan.empty() || nrm.empty()) {
+    if (!hasTangent || !hasNormal) {
       computeTangents(out.mesh);
       // computeTangents makes w * cross(N, T) point along +v; glTF's normal maps have +y up in the
       // image, towards -v (the origin is at the top left), so its bitangent is the opposite one.
@@ -742,7 +830,7 @@ private:
                                               const std::string& what, BlinnPhong fallback) {
     const int source = textureSource(texture, what + " metallicRoughnessTexture");
     ImageData mr;
-    if (source < 0 || !image(source, mr)) return fallback;
+    if (source < 0 || !options_.images || !image(source, mr)) return fallback;
     if (mr.dds) {
       warnOnce("mrdds", "block-compressed metallic-roughness maps are not supported (their factors used)");
       return fallback;
@@ -791,7 +879,7 @@ private:
   // cannot be read (with a warning: the material is drawn without that map).
   int textureImage(int texture, bool srgb, const std::string& what) {
     const int source = textureSource(texture, what);
-    if (source < 0) return -1;
+    if (source < 0 || !options_.images) return -1;
     const auto key = std::make_pair(source, srgb);
     if (const auto it = imageOf_.find(key); it != imageOf_.end()) return it->second;
     ImageData img;

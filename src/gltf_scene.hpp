@@ -47,6 +47,7 @@ struct GltfLoadOptions {
   MeshSource meshSource = MeshSource::Ewmesh;
   uint64_t maxFileBytes = uint64_t(1) << 30;  // for each file read: scene, buffer, image, mesh
   uint64_t maxImagePixels = uint64_t(1) << 26;  // per decoded PNG/JPEG (256 MiB as RGBA8)
+  bool images = true;  // false: materials without maps, no image read (for tools and timing)
 };
 
 // Returns false with one message naming the file and what is wrong; `out` is then untouched.

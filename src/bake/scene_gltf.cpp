@@ -19,13 +19,11 @@ using nlohmann::json;
 
 struct Writer {
   tinygltf::Model model;
-  std::vector<unsigned char>& bin() { return model.buffers[0].data; }
-
-  int view(const void* data, size_t bytes, int target) {
-    auto& b = bin();
+  int view(const void* data, size_t bytes, int target, int buffer) {
+    auto& b = model.buffers[static_cast<size_t>(buffer)].data;
     while (b.size() % 4) b.push_back(0);
     tinygltf::BufferView v;
-    v.buffer = 0;
+    v.buffer = buffer;
     v.byteOffset = b.size();
     v.byteLength = bytes;
     v.target = target;
@@ -57,9 +55,9 @@ struct Writer {
     return static_cast<int>(model.textures.size() - 1);
   }
 
-  tinygltf::Primitive primitive(const MeshData& m, int material) {
-    const int vv = view(m.vertices.data(), m.vertices.size() * sizeof(Vertex), TINYGLTF_TARGET_ARRAY_BUFFER);
-    const int iv = view(m.indices.data(), m.indices.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+  tinygltf::Primitive primitive(const MeshData& m, int material, int buffer) {
+    const int vv = view(m.vertices.data(), m.vertices.size() * sizeof(Vertex), TINYGLTF_TARGET_ARRAY_BUFFER, buffer);
+    const int iv = view(m.indices.data(), m.indices.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER, buffer);
     tinygltf::Primitive p;
     p.mode = TINYGLTF_MODE_TRIANGLES;
     p.material = material;
@@ -100,8 +98,11 @@ void writeSceneGltf(const std::filesystem::path& layoutPath, const std::filesyst
   Writer w;
   w.model.asset.version = "2.0";
   w.model.asset.generator = "edelweiss-bake";
-  w.model.buffers.resize(1);
+  // The room in one buffer, the models (which a renderer may load from their .ewmesh files
+  // instead) in another, so that one need not read the models' vertices to get the room's.
+  w.model.buffers.resize(2);
   w.model.buffers[0].uri = out.stem().string() + ".bin";
+  w.model.buffers[1].uri = out.stem().string() + "_models.bin";
   w.model.extensionsUsed = {"KHR_lights_punctual", "MSFT_texture_dds"};
   tinygltf::Scene scene;
   scene.name = "museum";
@@ -143,7 +144,7 @@ void writeSceneGltf(const std::filesystem::path& layoutPath, const std::filesyst
           {"heightTexture", tinygltf::Value(w.texture(name + "_height.dds"))},
           {"parallaxDepth", tinygltf::Value(r.value("depth", 0.0) / period.x)}});  // in uv units
       w.model.materials.push_back(mat);
-      primitives.push_back(w.primitive(piece, static_cast<int>(w.model.materials.size() - 1)));
+      primitives.push_back(w.primitive(piece, static_cast<int>(w.model.materials.size() - 1), 0));
     }
     tinygltf::Node node;
     node.name = "room";
@@ -168,7 +169,7 @@ void writeSceneGltf(const std::filesystem::path& layoutPath, const std::filesyst
     // glTF has no slot for a Blinn-Phong specular map; the renderer finds it here.
     mat.extras = tinygltf::Value(tinygltf::Value::Object{{"specularTexture", tinygltf::Value(w.texture(name + "_specular.dds"))}});
     w.model.materials.push_back(mat);
-    const int mesh = w.mesh(name, {w.primitive(f.mesh, static_cast<int>(w.model.materials.size() - 1))});
+    const int mesh = w.mesh(name, {w.primitive(f.mesh, static_cast<int>(w.model.materials.size() - 1), 1)});
     // The renderer loads this mesh from its .ewmesh (one read, with the keyframes glTF has no
     // place for) instead of the accessors; the path is relative to the scene, as a URI is.
     const std::string ewmesh = std::filesystem::relative(models / (name + ".ewmesh"), out.parent_path()).generic_string();
@@ -231,7 +232,7 @@ void writeSceneGltf(const std::filesystem::path& layoutPath, const std::filesyst
   gltf.SetImageWriter(nullptr, nullptr);  // the images are the baked DDS files, already there
   if (!gltf.WriteGltfSceneToFile(&w.model, (scratch / out.filename()).string(), false, false, true, false))
     throw std::runtime_error(out.string() + ": tinygltf could not write the scene");
-  std::filesystem::rename(scratch / w.model.buffers[0].uri, out.parent_path() / w.model.buffers[0].uri);
+  for (const tinygltf::Buffer& b : w.model.buffers) std::filesystem::rename(scratch / b.uri, out.parent_path() / b.uri);
   std::filesystem::rename(scratch / out.filename(), out);
   std::filesystem::remove_all(scratch);
 }

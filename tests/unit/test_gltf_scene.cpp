@@ -151,6 +151,17 @@ json quadPrimitive(Doc& d, bool normals = true) {
   return p;
 }
 
+// Bytes this process has read so far (Linux's /proc/self/io), to see which files a load reads.
+uint64_t bytesRead() {
+  std::ifstream io("/proc/self/io");
+  std::string key;
+  uint64_t value = 0;
+  while (io >> key >> value)
+    if (key == "rchar:") return value;
+  ADD_FAILURE() << "no rchar in /proc/self/io";
+  return 0;
+}
+
 SceneData load(const fs::path& p, MeshSource source = MeshSource::GltfBuffers) {
   SceneData s;
   std::string error;
@@ -215,12 +226,12 @@ TEST_F(Gltf, HierarchyOfTrsAndMatrixNodesMatchesGlm) {
   // node 2 (TRS) -> node 0 (matrix) -> node 1 (TRS, scale only), listed children before parents.
   d.push("nodes", {{"matrix", matrix}, {"mesh", mesh}, {"children", {1}}, {"name", "child"}});
   d.push("nodes", {{"scale", {2, 3, 4}}, {"mesh", mesh}, {"name", "grandchild"}});
-  d.push("nodes", {{"translation", {1, 2, 3}}, {"rotation", {q.x, q.y, q.z, q.w}}, {"scale", {2, 2, 2}}, {"mesh", mesh}, {"children", {0}}, {"name", "root"}});
+  d.push("nodes", {{"translation", {1, 2, 3}}, {"rotation", {q.x, q.y, q.z, q.w}}, {"scale", {2, 1, 3}}, {"mesh", mesh}, {"children", {0}}, {"name", "root"}});
   d.j["scenes"] = json::array({{{"nodes", {2}}}});
   const SceneData s = load(d.write(dir));
   ASSERT_EQ(s.instances.size(), 3u);
   ASSERT_EQ(s.meshes.size(), 1u);
-  const glm::mat4 root = glm::translate(glm::mat4(1), {1, 2, 3}) * glm::mat4_cast(q) * glm::scale(glm::mat4(1), glm::vec3(2));
+  const glm::mat4 root = glm::translate(glm::mat4(1), {1, 2, 3}) * glm::mat4_cast(q) * glm::scale(glm::mat4(1), {2, 1, 3});
   std::map<std::string, glm::mat4> world;
   for (const InstanceData& i : s.instances) world[i.name] = i.world;
   expectNear(world.at("root"), root);
@@ -394,8 +405,14 @@ TEST_F(Gltf, MeshesNamingAnEwmeshLoadFromItWithTheirKeyframes) {
                            {"TEXCOORD_0", d.data(uv, kFloat, "VEC2", 2)}}},
            {"indices", d.data(file.mesh.indices, kU32, "SCALAR", 1)}});
   d.j["meshes"][0]["extras"] = {{"ewmesh", "box.ewmesh"}};
+  d.bin.resize(d.bin.size() + (1 << 20));  // a large .bin, so whether it is read shows
   const fs::path scene = d.write(dir);
-  const SceneData a = load(scene, MeshSource::Ewmesh), b = load(scene, MeshSource::GltfBuffers);
+  const uint64_t before = bytesRead();
+  const SceneData a = load(scene, MeshSource::Ewmesh);
+  const uint64_t between = bytesRead();
+  const SceneData b = load(scene, MeshSource::GltfBuffers);
+  EXPECT_LT(between - before, 100000u) << "with meshes from .ewmesh files the .bin is not read";
+  EXPECT_GT(bytesRead() - between, 1u << 20);
   const PrimitiveData &pa = a.meshes.at(0).primitives.at(0), &pb = b.meshes.at(0).primitives.at(0);
   ASSERT_EQ(pa.keyframes.size(), 2u);
   EXPECT_EQ(pa.keyframes[1].vertices[5].position, file.keyframes[1].vertices[5].position);
@@ -648,8 +665,12 @@ TEST_F(Gltf, AccessorsOutsideTheirBufferViewOrBuffer) {
   };
   // POSITION is accessor 0 in bufferView 0 (48 bytes).
   EXPECT_HAS(with([](json& j) { j["accessors"][0]["count"] = 5; }), "scene.gltf: accessor 0 (mesh 0 primitive 0 POSITION) reads past the end of bufferView 0");
-  EXPECT_HAS(with([](json& j) { j["accessors"][0]["byteOffset"] = 4; }), "accessor 0 (mesh 0 primitive 0 POSITION) reads past the end of bufferView 0");
-  EXPECT_HAS(with([](json& j) { j["accessors"][0]["count"] = uint64_t(1) << 62; }), "reads past the end of bufferView 0");
+  EXPECT_HAS(with([](json& j) { j["accessors"][0]["byteOffset"] = 1; }), "accessor 0 (mesh 0 primitive 0 POSITION) reads past the end of bufferView 0");
+  const size_t binBytes = d.bin.size();  // one byte too far:
+  EXPECT_HAS(with([&](json& j) { j["bufferViews"][0]["byteOffset"] = binBytes - 47; }), "bufferView 0 reads past the end of buffer 0");
+  EXPECT_HAS(with([](json& j) { j["accessors"][0]["count"] = uint64_t(1) << 62; }), "accessor 0 (mesh 0 primitive 0 POSITION) reads past the end of bufferView 0");
+  EXPECT_HAS(with([](json& j) { j["accessors"][2]["count"] = uint64_t(1) << 62; }), "accessor 2 (mesh 0 primitive 0 indices) reads past the end of bufferView 2");
+  EXPECT_HAS(with([](json& j) { j["accessors"][3]["count"] = (uint64_t(1) << 62) + 4; }), "accessor 3 (mesh 0 primitive 0 NORMAL) reads past the end of bufferView 3");
   EXPECT_HAS(with([](json& j) { j["bufferViews"][0]["byteLength"] = 4000; }), "bufferView 0 reads past the end of buffer 0");
   EXPECT_HAS(with([](json& j) { j["bufferViews"][0]["byteOffset"] = uint64_t(1) << 63; }), "bufferView 0 reads past the end of buffer 0");
   EXPECT_HAS(with([](json& j) { j["bufferViews"][0]["byteStride"] = 8; }), "bufferView 0's byteStride 8 is shorter than an element");
@@ -850,8 +871,17 @@ TEST_F(Gltf, OtherFileLevelErrors) {
 
 #ifdef EDELWEISS_ASSET_DIR
 TEST(Museum, LoadsFromEwmeshAndFromTheGltfBuffersAlike) {
-  const fs::path file = fs::path(EDELWEISS_ASSET_DIR) / "museum.gltf";
-  const SceneData a = load(file, MeshSource::Ewmesh), b = load(file, MeshSource::GltfBuffers);
+  const fs::path assets = EDELWEISS_ASSET_DIR, file = assets / "museum.gltf";
+  uint64_t files = fs::file_size(file);
+  for (const auto& entry : fs::directory_iterator(assets))
+    if (entry.path().extension() == ".dds" || entry.path().extension() == ".ewmesh") files += entry.file_size();
+  const uint64_t before = bytesRead();
+  const SceneData a = load(file, MeshSource::Ewmesh);
+  const uint64_t between = bytesRead();
+  const SceneData b = load(file, MeshSource::GltfBuffers);
+  // The Ewmesh load reads the scene, the DDS and .ewmesh files once each and not museum.bin.
+  EXPECT_LE(between - before, files + 65536);
+  EXPECT_GE(bytesRead() - between, fs::file_size(assets / "museum.bin"));
   for (const SceneData* s : {&a, &b}) {
     EXPECT_TRUE(s->warnings.empty()) << s->warnings.at(0);
     EXPECT_EQ(s->instances.size(), 14u);
