@@ -436,7 +436,7 @@ private:
     return false;
   }
   static bool writeWhole(std::string*, const std::string&, const std::vector<unsigned char>&, void*) { return false; }
-  // Keeps the encoded bytes of embedded images (data URIs, bufferViews) for decodeImage.
+  // Keeps the encoded bytes of embedded images (data URIs, bufferViews) for readImage.
   static bool keepImage(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
                         const unsigned char* bytes, int size, void*) {
     if (size < 0) return false;

@@ -12,9 +12,13 @@
 // requires), tangents from computeTangents when TANGENT is missing; base colour, normal and
 // metallic-roughness maps (PNG/JPEG through OpenImageIO, DDS through MSFT_texture_dds);
 // KHR_lights_punctual point lights. Meshes whose extras name an .ewmesh ("ewmesh": "raptor.ewmesh",
-// as the museum's do) load from it with MeshSource::Ewmesh: one read, with its keyframes. What it
-// does not support (skins, morph targets, animations, points and lines, spot and directional
-// lights, unknown extensions) gives one warning line each and the rest of the scene.
+// as the museum's do) load from it with MeshSource::Ewmesh: one read, with its keyframes; a
+// buffer file nothing else uses is then not read at all. What it does not support (skins, morph
+// targets, animations, points and lines, spot and directional lights, emission, occlusion,
+// alpha modes, unknown extensions) gives one warning line each and the rest of the scene: spot
+// lights become point lights, directional lights are left out, skinned and morphed meshes are
+// drawn in their base form, points and lines are skipped. Samplers are ignored (the renderer
+// repeats and filters every texture alike).
 //
 // Conversions (pure functions below, tested on their own):
 // - Blinn-Phong from metallic-roughness: alpha = roughness^2, shininess = 2 / alpha^2 - 2 (the
@@ -62,8 +66,8 @@ struct BlinnPhong {
 };
 BlinnPhong blinnPhongFromMetallicRoughness(glm::vec3 baseColor, float metallic, float roughness);
 
-// glTF's default when a file has no light: white, above the bounds' centre by half their
-// diagonal, bright enough that the centre receives 3 lux-units (like the museum's floor).
+// The light of a file without one: white, above the bounds' centre by half their diagonal (so
+// above the top), bright enough that the centre receives 3 (about what the museum's floor gets).
 PointLight defaultLight(const Aabb& bounds);
 
 }  // namespace ew

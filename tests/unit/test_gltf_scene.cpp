@@ -598,6 +598,45 @@ TEST_F(Gltf, JpegAndDdsTexturesAndAMetallicRoughnessMap) {
   EXPECT_TRUE(s.warnings.empty()) << s.warnings[0];
 }
 
+TEST_F(Gltf, MaterialExtrasCarryBlinnPhongTermsAndMaps) {
+  writePicture(dir / "spec.png", 2, 2, 1, {10, 20, 30, 40});
+  writePicture(dir / "height.png", 2, 2, 1, {50, 60, 70, 80});
+  Doc d;
+  d.push("images", {{"uri", "spec.png"}});
+  d.push("images", {{"uri", "height.png"}});
+  d.push("textures", {{"source", 0}});
+  d.push("textures", {{"source", 1}});
+  // Explicit terms win over the metallic-roughness ones; a specular map alone means intensity 1.
+  d.push("materials", {{"name", "explicit"}, {"pbrMetallicRoughness", {{"metallicFactor", 1}, {"roughnessFactor", 0.2}}},
+                       {"extras", {{"specularTexture", 0}, {"heightTexture", 1}, {"parallaxDepth", 0.02}, {"specular", 0.3}, {"shininess", 77}}}});
+  d.push("materials", {{"name", "map only"}, {"pbrMetallicRoughness", {{"metallicFactor", 0}, {"roughnessFactor", 0.5}}}, {"extras", {{"specularTexture", 0}}}});
+  for (int k = 0; k < 2; ++k) {
+    json p = quadPrimitive(d);
+    p["material"] = k;
+    d.place(p);
+  }
+  const SceneData s = load(d.write(dir));
+  ASSERT_EQ(s.materials.size(), 2u);
+  const MaterialData &a = s.materials[0], &b = s.materials[1];
+  EXPECT_EQ(a.specular, 0.3f);
+  EXPECT_EQ(a.shininess, 77.0f);
+  EXPECT_FLOAT_EQ(a.parallaxDepth, 0.02f);
+  ASSERT_GE(a.specularImage, 0);
+  ASSERT_GE(a.heightImage, 0);
+  EXPECT_EQ(s.images[static_cast<size_t>(a.specularImage)].rgba[4], 20);
+  EXPECT_EQ(s.images[static_cast<size_t>(a.heightImage)].rgba[8], 70);
+  EXPECT_FALSE(s.images[static_cast<size_t>(a.specularImage)].srgb);
+  EXPECT_EQ(b.specular, 1.0f);
+  EXPECT_NEAR(b.shininess, 30.0f, 1e-3f);  // from roughness 0.5
+  EXPECT_EQ(b.specularImage, a.specularImage) << "one image, loaded once";
+  EXPECT_EQ(b.heightImage, -1);
+  EXPECT_EQ(s.images.size(), 2u);
+  d.j["materials"][1]["extras"]["specularTexture"] = 9;
+  EXPECT_HAS(loadError(d.write(dir)), "material 1 extras.specularTexture names texture 9, which does not exist");
+  d.j["materials"][1]["extras"]["specularTexture"] = "spec.png";
+  EXPECT_HAS(loadError(d.write(dir)), "material 1 extras.specularTexture is not a texture index");
+}
+
 TEST_F(Gltf, ABrokenImageIsAWarningAndTheMaterialGoesWithoutIt) {
   writeText(dir / "bad.png", "\x89PNG\r\n\x1a\n this is not a png");
   Doc d;
