@@ -214,7 +214,7 @@ public:
     if (glb.json.size() > UINT_MAX) throw Bad("its JSON is over 4 GiB");
     if (jsonDepth(glb.json, kMaxJsonDepth) > kMaxJsonDepth)
       throw Bad("JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
-    precheck(glb);
+    precheck(glb, binary);
     parse(bytes, glb, binary);
 
     readNodes();
@@ -294,7 +294,7 @@ private:
   // What tinygltf 2.7 does not check and would read out of bounds or crash on, checked in the
   // JSON before it sees it: buffers (length >= 1, URIs confined, the GLB's BIN chunk long
   // enough) and images (URIs confined, a bufferView inside its buffer).
-  void precheck(const Glb& glb) {
+  void precheck(const Glb& glb, bool binary) {
     json doc = json::parse(glb.json.begin(), glb.json.end(), nullptr, false);
     if (doc.is_discarded()) throw Bad("not valid JSON");
     if (!doc.is_object()) throw Bad("the JSON is not an object");
@@ -351,7 +351,7 @@ private:
       if (!mulAdd(1, offset, length, end) || end > bufferBytes[b])
         throw Bad(vw + " (of " + what + ") reads past the end of buffer " + num(b));
     }
-    if (glb.binBytes || options_.meshSource != MeshSource::Ewmesh) return;
+    if (binary || options_.meshSource != MeshSource::Ewmesh) return;  // a GLB is parsed as it is
     // Buffer files only .ewmesh-backed meshes use are not read: tinygltf insists on every
     // buffer's bytes, so each becomes a one-byte stand-in in the document it parses. Nothing
     // reads an accessor into it in this mode; one that did would fail the bounds checks.
