@@ -50,6 +50,7 @@ add_library(edelweiss_core STATIC
   src/mesh_format.cpp
   src/animation.cpp
   src/dds.cpp
+  src/gltf_scene.cpp
   src/ui.cpp
   passes/shadow.cpp
   passes/gbuffer.cpp

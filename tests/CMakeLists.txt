@@ -7,8 +7,13 @@ add_executable(unit_tests
   unit/test_shader_preprocessor.cpp
   unit/test_formats.cpp
   unit/test_animation.cpp
+  unit/test_gltf_scene.cpp
 )
 target_link_libraries(unit_tests PRIVATE edelweiss_core GTest::gtest_main)
+if(EDELWEISS_BAKE_ASSETS)
+  target_compile_definitions(unit_tests PRIVATE EDELWEISS_ASSET_DIR="${CMAKE_BINARY_DIR}/assets")
+  add_dependencies(unit_tests assets)
+endif()
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(bake_tests unit/test_bake.cpp unit/test_poses.cpp)
@@ -89,5 +94,9 @@ if(EDELWEISS_BENCH)
   target_link_libraries(edelweiss_bench_animation PRIVATE edelweiss_core benchmark::benchmark)
   if(EDELWEISS_BAKE_ASSETS)
     target_compile_definitions(edelweiss_bench_animation PRIVATE EDELWEISS_ASSET_DIR="${CMAKE_BINARY_DIR}/assets")
+    add_executable(scene_load_bench bench/bench_scene_load.cpp)
+    target_compile_definitions(scene_load_bench PRIVATE EDELWEISS_ASSET_DIR="${CMAKE_BINARY_DIR}/assets")
+    target_link_libraries(scene_load_bench PRIVATE edelweiss_core benchmark::benchmark)
+    add_dependencies(scene_load_bench assets)
   endif()
 endif()
