@@ -118,4 +118,53 @@ glm::vec3 shadePoint(glm::vec3 P, glm::vec3 N, glm::vec3 albedo, float specular,
   return ambient * albedo + shadow * direct;
 }
 
+glm::vec3 clampViewAngle(glm::vec3 v) {
+  constexpr float minSin = 0.5f;  // sin 30 degrees
+  if (v.z >= minSin) return v;
+  const float l = glm::length(glm::vec2(v));
+  const glm::vec2 d = l > 1e-6f ? glm::vec2(v) / l : glm::vec2(1.0f, 0.0f);
+  return glm::vec3(d * 0.8660254f, minSin);
+}
+
+int parallaxLayers(float vz) { return static_cast<int>(glm::mix(32.0f, 8.0f, std::clamp(vz, 0.0f, 1.0f))); }
+
+glm::vec2 parallaxOffset(glm::vec2 uv, glm::vec3 v, float depth, const std::function<float(glm::vec2)>& below) {
+  v = clampViewAngle(v);
+  return uv - glm::vec2(v) / v.z * depth * below(uv);
+}
+
+glm::vec2 parallaxOcclusion(glm::vec2 uv, glm::vec3 v, float depth, const std::function<float(glm::vec2)>& below) {
+  v = clampViewAngle(v);
+  const int layers = parallaxLayers(v.z);
+  const float step = 1.0f / static_cast<float>(layers);
+  const glm::vec2 delta = -glm::vec2(v) / v.z * depth * step;
+  glm::vec2 at = uv, before = uv;
+  float d = 0.0f, surface = below(uv), beforeGap = surface;
+  for (int i = 0; i < layers && d < surface; ++i) {
+    before = at;
+    beforeGap = surface - d;
+    at += delta;
+    d += step;
+    surface = below(at);
+  }
+  const float afterGap = surface - d;
+  const float t = beforeGap - afterGap > 1e-6f ? beforeGap / (beforeGap - afterGap) : 0.0f;
+  return at == uv ? uv : glm::mix(before, at, std::clamp(t, 0.0f, 1.0f));
+}
+
+glm::vec3 decodeNormalMap(glm::vec4 texel, bool dxt5nm, float scale) {
+  glm::vec3 n;
+  if (dxt5nm) {
+    n.x = texel.w * 2.0f - 1.0f;  // alpha
+    n.y = texel.y * 2.0f - 1.0f;  // green
+    n.z = std::sqrt(std::max(1.0f - n.x * n.x - n.y * n.y, 0.0f));
+  } else {
+    n = glm::vec3(texel) * 2.0f - 1.0f;
+  }
+  n.x *= scale;
+  n.y *= scale;
+  const float l2 = glm::dot(n, n);
+  return l2 > 1e-12f ? n / std::sqrt(l2) : glm::vec3(0, 0, 1);
+}
+
 }  // namespace ew

@@ -6,6 +6,7 @@
 #include <glm/glm.hpp>
 
 #include <array>
+#include <functional>
 #include <span>
 #include <string_view>
 
@@ -62,6 +63,17 @@ bool parseTonemap(std::string_view name, Tonemap& op);
 
 float srgbEncode(float linear);
 float srgbDecode(float encoded);
+
+// Parallax mapping, as shaders/common/parallax.glsl: `v` the direction to the eye in tangent
+// space, `depth` the height map's depth in uv units, `below(uv)` how far under the surface the
+// height field lies there, 0..1 (1 - the height map's value).
+glm::vec3 clampViewAngle(glm::vec3 v);  // to at least 30 degrees above the surface
+int parallaxLayers(float vz);
+glm::vec2 parallaxOffset(glm::vec2 uv, glm::vec3 v, float depth, const std::function<float(glm::vec2)>& below);
+glm::vec2 parallaxOcclusion(glm::vec2 uv, glm::vec3 v, float depth, const std::function<float(glm::vec2)>& below);
+
+// A normal-map texel (0..1 per channel) to a unit tangent-space normal, as normal_map.glsl.
+glm::vec3 decodeNormalMap(glm::vec4 texel, bool dxt5nm, float scale);
 
 // A case where N, L, V and H all differ, worked out by hand (tests/unit/test_shading.cpp shows the
 // arithmetic): the surface at the origin facing +y, the light at (1, 2, 0), the camera at

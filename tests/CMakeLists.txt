@@ -49,6 +49,7 @@ add_executable(gl_tests
   gl/test_shader_errors.cpp
   gl/test_context.cpp
   gl/test_gbuffer.cpp
+  gl/test_materials.cpp
 )
 target_compile_definitions(gl_tests PRIVATE
   EDELWEISS_TEST_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders"

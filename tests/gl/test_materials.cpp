@@ -1,0 +1,244 @@
+// The geometry pass's material maps against the CPU: the normal map through the tangent frame
+// (RGB and DXT5_NM, either handedness, a mirrored instance), the specular map, an sRGB albedo
+// map, and parallax mapping (the original's offset and occlusion mapping, with the 30-degree
+// clamp) read back through an albedo map that encodes its own uv. Every effect switched off
+// gives the plain surface.
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <optional>
+
+#include "gbuffer.hpp"
+#include "gl_test.hpp"
+#include "shading.hpp"
+
+namespace ew {
+namespace {
+
+// A 2 x 2 m square on the floor plane facing +y, uv 0..1: x = -1 + 2u, z = 1 - 2v, so the
+// tangent (+u) is +x and the bitangent (+v) is -z.
+MeshData floorQuad(float handedness = 1.0f) {
+  MeshData m;
+  const glm::vec2 uv[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  for (const glm::vec2 t : uv) m.vertices.push_back({{-1 + 2 * t.x, 0, 1 - 2 * t.y}, {0, 1, 0}, {}, t});
+  m.indices = {0, 1, 2, 0, 2, 3};
+  computeTangents(m);
+  for (Vertex& v : m.vertices) v.tangent.w *= handedness;  // a map authored the other way round
+  return m;
+}
+
+ImageData constantImage(glm::u8vec4 texel, int size = 4, bool srgb = false) {
+  ImageData img;
+  img.name = "test";
+  img.width = img.height = size;
+  img.srgb = srgb;
+  for (int i = 0; i < size * size; ++i) img.rgba.insert(img.rgba.end(), {texel.x, texel.y, texel.z, texel.w});
+  return img;
+}
+
+// A 4x4 DXT5 texture of one colour: both alpha endpoints a (all indices 0), both colour
+// endpoints the RGB565 colour with green g6, so every decoder gives exactly these values.
+ImageData constantDxt5(uint8_t a, uint8_t g6) {
+  DdsImage d;
+  d.format = BlockFormat::Dxt5;
+  d.normalMap = true;
+  d.width = d.height = 4;
+  d.levels = 1;
+  const uint16_t c = static_cast<uint16_t>(g6 << 5);
+  d.data = {a, a, 0, 0, 0, 0, 0, 0, uint8_t(c & 0xff), uint8_t(c >> 8), uint8_t(c & 0xff), uint8_t(c >> 8), 0, 0, 0, 0};
+  ImageData img;
+  img.name = "test.dds";
+  img.dds = d;
+  return img;
+}
+
+class Materials : public test::GlTest {
+protected:
+  static constexpr int W = 33, H = 33;  // odd: the centre pixel looks exactly at the target
+
+  // Renders `mesh` placed by `model` with `material`, the camera `distance` away from the world
+  // point `target` along `toEye`; reads the G-buffer back.
+  void render(const MeshData& mesh, const glm::mat4& model, const Material& material, glm::vec3 target, glm::vec3 toEye,
+              float distance, float fovDegrees = 40.0f) {
+    gpuMesh.emplace(mesh, "Test.Quad");
+    const DrawItem item{&*gpuMesh, model, &material};
+    graph.setFrameSize(W, H);
+    frame.width = W, frame.height = H;
+    frame.cameraPos = target + glm::normalize(toEye) * distance;
+    const glm::vec3 up = std::abs(glm::normalize(toEye).y) > 0.99f ? glm::vec3(0, 0, -1) : glm::vec3(0, 1, 0);
+    frame.view = glm::lookAt(frame.cameraPos, target, up);
+    frame.proj = glm::perspective(glm::radians(fovDegrees), 1.0f, 0.01f, 20.0f);
+    frame.viewProj = frame.proj * frame.view;
+    frame.invViewProj = glm::inverse(frame.viewProj);
+    const GBufferOut g = pass.add(graph, frame, std::span(&item, 1));
+    albedo = graph.readRGBA(g.albedo);
+    normal = graph.readRGBA(g.normal);
+    spec = graph.readRGBA(g.specular);
+    depth = graph.readRGBA(g.depth);
+  }
+  glm::vec3 at(const std::vector<float>& buffer, int x, int y) const {
+    const size_t i = (static_cast<size_t>(y) * W + x) * 4;
+    return {buffer[i], buffer[i + 1], buffer[i + 2]};
+  }
+  // Where the ray through pixel (x, y) meets the plane y = 0 (the quad with the identity model).
+  glm::vec3 floorHit(int x, int y) const {
+    const glm::vec2 ndc = (glm::vec2(x, y) + 0.5f) / glm::vec2(W, H) * 2.0f - 1.0f;
+    const glm::vec4 a = frame.invViewProj * glm::vec4(ndc, -1, 1), b = frame.invViewProj * glm::vec4(ndc, 1, 1);
+    const glm::vec3 p = glm::vec3(a) / a.w, q = glm::vec3(b) / b.w;
+    return p + (q - p) * (p.y / (p.y - q.y));
+  }
+
+  RenderGraph graph{gl::Profiler::Mode::CpuSync};
+  GBufferPass pass;
+  FrameInputs frame;
+  std::optional<GpuMesh> gpuMesh;
+  std::vector<float> albedo, normal, spec, depth;
+};
+
+TEST_F(Materials, NormalMapIsResolvedThroughTheTangentFrame) {
+  const glm::vec3 ts = glm::normalize(glm::vec3(0.3f, -0.2f, 0.9f));
+  const glm::u8vec4 texel(glm::round((ts * 0.5f + 0.5f) * 255.0f), 255);
+  const GpuTexture rgbMap(constantImage(texel), "Test.NormalRGB");
+  const GpuTexture nmMap(constantDxt5(200, 20), "Test.NormalDXT5NM");  // x = 200/255, y = 20/63
+  const glm::vec3 T(1, 0, 0), B(0, 0, -1), N(0, 1, 0);
+  struct Case {
+    const GpuTexture* map;
+    bool dxt5nm;
+    glm::vec4 stored;  // the texel as the sampler returns it
+    float handedness;
+  };
+  const float g8 = (20 << 2 | 20 >> 4) / 255.0f;  // 6-bit green widened to 8 bits, as DXT decoders do
+  for (const Case& c : {Case{&rgbMap, false, glm::vec4(texel) / 255.0f, 1.0f}, Case{&rgbMap, false, glm::vec4(texel) / 255.0f, -1.0f},
+                        Case{&nmMap, true, glm::vec4(0, g8, 0, 200 / 255.0f), 1.0f}}) {
+    Material m;
+    m.normalMap = c.map;
+    m.normalIsDxt5nm = c.dxt5nm;
+    m.normalScale = 0.8f;
+    render(floorQuad(c.handedness), glm::mat4(1.0f), m, {0, 0, 0}, {0.3f, 1.0f, 0.2f}, 2.0f);
+    const glm::vec3 n = decodeNormalMap(c.stored, c.dxt5nm, 0.8f);
+    const glm::vec3 expected = glm::normalize(T * n.x + c.handedness * B * n.y + N * n.z);
+    ASSERT_GT(glm::length(n - glm::vec3(0, 0, 1)), 0.2f) << "the map should tilt the normal well away from N";
+    for (int c2 = 0; c2 < 3; ++c2) EXPECT_NEAR(at(normal, W / 2, H / 2)[c2], expected[c2], 2e-3f) << "dxt5nm " << c.dxt5nm << " w " << c.handedness;
+  }
+  // Switched off: the surface's own normal.
+  Material m;
+  m.normalMap = &rgbMap;
+  pass.settings.normalMapping = false;
+  render(floorQuad(), glm::mat4(1.0f), m, {0, 0, 0}, {0.3f, 1.0f, 0.2f}, 2.0f);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(at(normal, W / 2, H / 2)[c], N[c], 1e-3f);
+}
+
+// A mirrored instance (x -> -x) with its winding reversed so it still faces the camera: the
+// bitangent must stay the mirrored image of the original, not flip with the cross product.
+TEST_F(Materials, NormalMapOnAMirroredInstance) {
+  const glm::vec3 ts = glm::normalize(glm::vec3(0.3f, -0.4f, 0.85f));
+  const glm::u8vec4 texel(glm::round((ts * 0.5f + 0.5f) * 255.0f), 255);
+  const GpuTexture map(constantImage(texel), "Test.Normal");
+  Material m;
+  m.normalMap = &map;
+  MeshData q = floorQuad();
+  std::swap(q.indices[1], q.indices[2]);
+  std::swap(q.indices[4], q.indices[5]);
+  const glm::mat4 mirror = glm::scale(glm::mat4(1.0f), glm::vec3(-1, 1, 1));
+  render(q, mirror, m, {0, 0, 0}, {0.3f, 1.0f, 0.2f}, 2.0f);
+  const glm::vec3 n = decodeNormalMap(glm::vec4(texel) / 255.0f, false, 1.0f);
+  const glm::vec3 T(-1, 0, 0), B(0, 0, -1), N(0, 1, 0);  // the mirror's images of the quad's frame
+  const glm::vec3 expected = glm::normalize(T * n.x + B * n.y + N * n.z);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(at(normal, W / 2, H / 2)[c], expected[c], 2e-3f);
+}
+
+TEST_F(Materials, SpecularMapScalesTheSpecularTerm) {
+  const GpuTexture map(constantImage({128, 128, 128, 255}), "Test.Specular");
+  Material m;
+  m.specular = 0.8f;
+  m.specularMap = &map;
+  for (const bool on : {true, false}) {
+    pass.settings.specularMapping = on;
+    render(floorQuad(), glm::mat4(1.0f), m, {0, 0, 0}, {0, 1, 0.1f}, 2.0f);
+    const float expected = on ? 0.8f * 128.0f / 255.0f : 0.8f;
+    EXPECT_NEAR(at(spec, W / 2, H / 2).x, expected, 1.01f / 255.0f) << (on ? "with" : "without") << " the map";
+  }
+}
+
+// Colour maps are sRGB-encoded and decoded by the sampler. llvmpipe's decode approximates the
+// curve (up to 2% off), so the bound here is 2.5% and one step of the 10-bit G-buffer.
+TEST_F(Materials, AlbedoMapIsDecodedFromSrgb) {
+  const GpuTexture map(constantImage({188, 120, 40, 255}, 4, true), "Test.Albedo");
+  Material m;
+  m.albedo = {0.9f, 0.8f, 1.0f};
+  m.albedoMap = &map;
+  render(floorQuad(), glm::mat4(1.0f), m, {0, 0, 0}, {0, 1, 0.1f}, 2.0f);
+  const glm::vec3 expected = m.albedo * glm::vec3(srgbDecode(188 / 255.0f), srgbDecode(120 / 255.0f), srgbDecode(40 / 255.0f));
+  for (int c = 0; c < 3; ++c) EXPECT_TRUE(test::near(at(albedo, W / 2, H / 2)[c], expected[c], 0.025f, 1.01f / 1023.0f)) << "channel " << c;
+}
+
+// Parallax read back through the albedo: a 256x256 map whose red and green hold the texel's own
+// column and row, so the albedo a pixel shows is the uv it was fetched at; the height map is a
+// ramp along u, an affine function that bilinear filtering reproduces exactly, so the CPU knows
+// the height field everywhere. The camera looks closely (magnified: level 0 only) at the middle
+// of the square from several elevations and azimuths, including ones below 30 degrees.
+TEST_F(Materials, ParallaxShiftsTheUvAsTheCpuSays) {
+  ImageData uvImage = constantImage({0, 0, 0, 255}, 256), heightImage = constantImage({0, 0, 0, 0}, 256);
+  for (int y = 0; y < 256; ++y)
+    for (int x = 0; x < 256; ++x) {
+      uint8_t* p = &uvImage.rgba[(static_cast<size_t>(y) * 256 + x) * 4];
+      p[0] = static_cast<uint8_t>(x), p[1] = static_cast<uint8_t>(y);
+      heightImage.rgba[(static_cast<size_t>(y) * 256 + x) * 4 + 3] = static_cast<uint8_t>(x);
+    }
+  const GpuTexture uvMap(uvImage, "Test.UvAlbedo"), heightMap(heightImage, "Test.Height");
+  Material m;
+  m.albedo = glm::vec3(1.0f);
+  m.albedoMap = &uvMap;
+  m.heightMap = &heightMap;
+  m.parallaxDepth = 0.08f;
+  // The maps' values as functions of uv: texel k holds k / 255 at uv (k + 0.5) / 256.
+  const auto below = [](glm::vec2 uv) { return 1.0f - (256.0f * uv.x - 0.5f) / 255.0f; };
+  const auto decodeUv = [](glm::vec3 a) { return (glm::vec2(a) * 255.0f + 0.5f) / 256.0f; };
+  int checked = 0, clamped = 0;
+  for (const ParallaxMode mode : {ParallaxMode::Offset, ParallaxMode::Occlusion, ParallaxMode::Off}) {
+    pass.settings.parallax = mode;
+    for (const float elevation : {70.0f, 45.0f, 31.0f, 20.0f, 12.0f})
+      for (const float azimuth : {0.0f, 135.0f, 250.0f}) {
+        const float e = glm::radians(elevation), a = glm::radians(azimuth);
+        // Tangent space (u, v, n) to world: u = +x, v = -z, n = +y.
+        const glm::vec3 toEye(std::cos(e) * std::cos(a), std::sin(e), -std::cos(e) * std::sin(a));
+        render(floorQuad(), glm::mat4(1.0f), m, {0, 0, 0}, toEye, 0.6f, 6.0f);
+        for (int y = 4; y < H; y += 12)
+          for (int x = 4; x < W; x += 12) {
+            const glm::vec3 p = floorHit(x, y);
+            const glm::vec2 uv((p.x + 1.0f) / 2.0f, (1.0f - p.z) / 2.0f);
+            const glm::vec3 V = glm::normalize(frame.cameraPos - p), v(V.x, -V.z, V.y);
+            const glm::vec2 expected = mode == ParallaxMode::Off      ? uv
+                                       : mode == ParallaxMode::Offset ? parallaxOffset(uv, v, m.parallaxDepth, below)
+                                                                      : parallaxOcclusion(uv, v, m.parallaxDepth, below);
+            const glm::vec2 got = decodeUv(at(albedo, x, y));
+            ASSERT_NEAR(got.x, expected.x, 1.5e-3f) << parallaxModeName(mode) << " at " << elevation << "/" << azimuth << " pixel " << x << "," << y;
+            ASSERT_NEAR(got.y, expected.y, 1.5e-3f) << parallaxModeName(mode) << " at " << elevation << "/" << azimuth << " pixel " << x << "," << y;
+            if (mode != ParallaxMode::Off) EXPECT_GT(glm::distance(expected, uv), 0.01f) << "the shift should be visible";
+            clamped += v.z < 0.5f;
+            ++checked;
+          }
+      }
+  }
+  EXPECT_EQ(checked, 3 * 5 * 3 * 9);
+  EXPECT_GT(clamped, 50) << "some views should lie below 30 degrees, where the clamp holds";
+}
+
+// The clamp bounds the shift: at 12 degrees it is the shift at 30 degrees, not the 2.7 times
+// larger one the raw view would give; occlusion mapping, exact on this affine height field, puts
+// the uv where the view ray meets the (clamped-angle) surface.
+TEST(Parallax, ClampAndOcclusionOnTheCpu) {
+  const auto below = [](glm::vec2) { return 0.5f; };
+  const glm::vec3 grazing(std::cos(glm::radians(12.0f)), 0, std::sin(glm::radians(12.0f)));
+  const glm::vec2 shift = parallaxOffset({0.5f, 0.5f}, grazing, 0.1f, below) - glm::vec2(0.5f);
+  EXPECT_NEAR(shift.x, -0.05f / std::tan(glm::radians(30.0f)), 1e-5f);
+  EXPECT_NEAR(shift.y, 0.0f, 1e-6f);
+  // A ramp: below(u) = u. The ray from uv 0.5 along -x at 45 degrees meets it where
+  // 0.1 * below(u) = 0.5 - u, at u = 0.5 / 1.1.
+  const glm::vec3 v45(std::cos(glm::radians(45.0f)), 0, std::sin(glm::radians(45.0f)));
+  const auto ramp = [](glm::vec2 uv) { return uv.x; };
+  EXPECT_NEAR(parallaxOcclusion({0.5f, 0.5f}, v45, 0.1f, ramp).x, 0.5f / 1.1f, 1e-5f);
+  EXPECT_NEAR(parallaxOffset({0.5f, 0.5f}, v45, 0.1f, ramp).x, 0.45f, 1e-5f) << "the original's one-step guess";
+}
+
+}  // namespace
+}  // namespace ew
