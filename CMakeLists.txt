@@ -73,6 +73,8 @@ target_link_libraries(edelweiss_core PUBLIC
 add_executable(edelweiss src/main.cpp)
 target_compile_options(edelweiss PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(edelweiss PRIVATE edelweiss_core CLI11::CLI11)
+# Where `edelweiss` finds the museum by default: this build's baked assets (--assets for others).
+target_compile_definitions(edelweiss PRIVATE EDELWEISS_ASSET_DIR="${CMAKE_BINARY_DIR}/assets")
 
 # The asset baker: sculpts, reduction, atlas, baking, compression, the scene.
 add_library(edelweiss_bake_lib STATIC

@@ -49,15 +49,17 @@ GBufferPass::GBufferPass()
                             {{GL_VERTEX_SHADER, "gbuffer/gbuffer.vert"}, {GL_FRAGMENT_SHADER, "gbuffer/gbuffer.frag"}},
                             gbufferDefines())),
       sampler_(gl::createSampler("GBuffer.MaterialSampler")),
+      heightSampler_(gl::createSampler("GBuffer.HeightSampler")),
       white_(kWhite, "GBuffer.White"),
       flatNormal_(kFlat, "GBuffer.FlatNormal"),
       maxAnisotropy_(maxAnisotropy()) {
   for (size_t i = 0; i < std::size(kUniforms); ++i) u_[i] = requireUniform(program_, kUniforms[i]);
-  const GLuint s = sampler_.id();
-  glSamplerParameteri(s, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-  glSamplerParameteri(s, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glSamplerParameteri(s, GL_TEXTURE_WRAP_S, GL_REPEAT);
-  glSamplerParameteri(s, GL_TEXTURE_WRAP_T, GL_REPEAT);
+  for (const GLuint s : {sampler_.id(), heightSampler_.id()}) {
+    glSamplerParameteri(s, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glSamplerParameteri(s, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glSamplerParameteri(s, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glSamplerParameteri(s, GL_TEXTURE_WRAP_T, GL_REPEAT);
+  }
 }
 
 void GBufferPass::bindMaterial(const Material& m) const {
@@ -118,8 +120,8 @@ GBufferOut GBufferPass::add(RenderGraph& graph, const FrameInputs& frame, std::s
   glProgramUniform1i(p, u_[ParallaxModeU], static_cast<int>(settings.parallax));
   if (maxAnisotropy_ > 1.0f)
     glSamplerParameterf(sampler_.id(), GL_TEXTURE_MAX_ANISOTROPY, std::clamp(settings.anisotropy, 1.0f, maxAnisotropy_));
-  for (GLuint unit : {TEX_MATERIAL_ALBEDO, TEX_MATERIAL_NORMAL, TEX_MATERIAL_SPECULAR, TEX_MATERIAL_HEIGHT})
-    glBindSampler(unit, sampler_.id());
+  for (GLuint unit : {TEX_MATERIAL_ALBEDO, TEX_MATERIAL_NORMAL, TEX_MATERIAL_SPECULAR}) glBindSampler(unit, sampler_.id());
+  glBindSampler(TEX_MATERIAL_HEIGHT, heightSampler_.id());
   for (const Batch& b : list.batches) {
     bindMaterial(*b.material);
     glProgramUniform1i(p, u_[InstanceOffset], static_cast<GLint>(b.first));

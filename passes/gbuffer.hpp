@@ -77,7 +77,9 @@ private:
   enum { ViewProj, InstanceOffset, CameraPos, Albedo, Specular, Shininess, Checker, Maps, NormalEncoding, NormalScale,
          ParallaxDepth, ParallaxModeU };
   GLint u_[std::size(kUniforms)];
-  gl::Sampler sampler_;
+  // Anisotropic for the maps that are seen; plain trilinear for the height map, which the parallax
+  // search reads up to 33 times a fragment.
+  gl::Sampler sampler_, heightSampler_;
   InstanceBuffer instances_{"GBuffer.Instances"};
   GpuTexture white_, flatNormal_;  // stand-ins for the maps a material lacks
   float maxAnisotropy_;

@@ -592,6 +592,7 @@ private:
       group.name = mesh.name.empty() ? "mesh " + num(m) : mesh.name;
       noteExtensions(mesh.extensions);
       if (!mesh.weights.empty()) warnOnce("morph", "morph targets are not supported (drawn in the base shape)");
+      if (const tinygltf::Value* shell = member(mesh.extras, "roomShell")) group.roomShell = shell->IsBool() && shell->Get<bool>();
       const tinygltf::Value* ewmesh = member(mesh.extras, "ewmesh");
       if (options_.meshSource == MeshSource::Ewmesh && ewmesh && ewmesh->IsString()) {
         group.primitives.push_back(fromEwmesh(m, str(*ewmesh)));
@@ -1118,6 +1119,15 @@ private:
         for (int k = 0; k < 3; ++k) {
           if (!att->Get(k).IsNumber()) throw Bad(what + " extras.attenuation is not [constant, linear, quadratic]");
           p.attenuation[k] = static_cast<float>(att->Get(k).GetNumberAsDouble());
+        }
+      }
+      // The project's extra: the ambient term of the room the light hangs in (the first light's).
+      if (const tinygltf::Value* amb = member(l.extras, "ambient"); amb && scene_.lights.empty()) {
+        if (!amb->IsArray() || amb->ArrayLen() != 3) throw Bad(what + " extras.ambient is not [r, g, b]");
+        for (int k = 0; k < 3; ++k) {
+          if (!amb->Get(k).IsNumber() || !std::isfinite(amb->Get(k).GetNumberAsDouble()) || amb->Get(k).GetNumberAsDouble() < 0)
+            throw Bad(what + " extras.ambient is not [r, g, b] of finite numbers >= 0");
+          scene_.ambient[k] = static_cast<float>(amb->Get(k).GetNumberAsDouble());
         }
       }
       if (!finite({&p.position.x, 3}) || !finite({&p.color.x, 3}) || !std::isfinite(p.intensity) || !finite({&p.attenuation.x, 3}))

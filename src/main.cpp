@@ -13,6 +13,7 @@
 #include "gl/context.hpp"
 #include "gl/shader.hpp"
 #include "image_io.hpp"
+#include "gltf_scene.hpp"
 #include "mesh_format.hpp"
 #include "renderer.hpp"
 #include "ui.hpp"
@@ -25,6 +26,9 @@ struct Options {
   float exposure = 1.0f;
   std::string tonemap = "aces";
   std::string out, model;
+  std::string scene = "museum", assets = EDELWEISS_ASSET_DIR;
+  std::vector<std::string> enable, disable;
+  double time = 0.0;
   std::vector<float> eye, look;
   int frames = 0;
   double seconds = 0;
@@ -48,6 +52,41 @@ void printStats(const ew::gl::Profiler& p, int width, int height) {
     std::printf("  %-10s %8.3f ms\n", pass.c_str(), p.figure(pass).meanMs);
   }
   std::printf("  %-10s %8.3f ms\n", "frame", total);
+}
+
+// The scene `name` names: "museum" (the baked one in `assets`), "test-room", or a glTF file.
+ew::Scene loadScene(const std::string& name, const std::filesystem::path& assets, double& loadSeconds) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto done = [&](ew::Scene s) {
+    glFinish();  // the uploads included
+    loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    for (const std::string& w : s.warnings) std::fprintf(stderr, "edelweiss: warning: %s\n", w.c_str());
+    return s;
+  };
+  if (name == "test-room") return done(ew::makeTestScene());
+  std::filesystem::path path = name;
+  if (name == "museum") {
+    path = assets / "museum.gltf";
+    if (!std::filesystem::exists(path))
+      throw std::runtime_error("no museum at " + path.string() + ": bake it with `cmake --build --preset release --target assets`" +
+                               " (or name another build's with --assets DIR, or draw --scene test-room)");
+  }
+  const std::string ext = path.extension().string();
+  if (ext != ".gltf" && ext != ".glb")
+    throw std::runtime_error("--scene " + name + ": not a scene name (museum, test-room) nor a .gltf or .glb file");
+  ew::SceneData data;
+  std::string error;
+  if (!ew::loadGltfScene(path, {}, data, error)) throw std::runtime_error(error);
+  return done(ew::makeScene(std::move(data), name == "museum" ? "museum" : path.filename().string()));
+}
+
+void applyEffects(ew::Effects& e, const std::vector<std::string>& names, bool on) {
+  for (const std::string& n : names) {
+    if (ew::setEffect(e, n, on)) continue;
+    std::string known;
+    for (const char* k : ew::kEffectNames) known += std::string(known.empty() ? "" : ", ") + k;
+    throw std::runtime_error("unknown effect '" + n + "' (" + known + ")");
+  }
 }
 
 // The test room's stand-in for the tour: a slow orbit around the centre at eye height 3.2 m.
@@ -87,7 +126,10 @@ int run(const std::string& command, const Options& o) {
   ew::Renderer renderer(context->softwareRenderer() ? ew::gl::Profiler::Mode::CpuSync : ew::gl::Profiler::Mode::GpuQuery);
   renderer.tonemap.settings.exposure = o.exposure;
   renderer.tonemap.settings.op = op;
-  ew::Scene scene = ew::makeTestScene();
+  applyEffects(renderer.effects, o.disable, false);
+  applyEffects(renderer.effects, o.enable, true);
+  double loadSeconds = 0;
+  ew::Scene scene = loadScene(o.model.empty() ? o.scene : "test-room", o.assets, loadSeconds);
   if (!o.model.empty()) placeModel(scene, o.model);
   if (o.eye.size() == 3) scene.camera.position = {o.eye[0], o.eye[1], o.eye[2]};
   if (o.look.size() == 3) scene.camera.target = {o.look[0], o.look[1], o.look[2]};
@@ -105,7 +147,7 @@ int run(const std::string& command, const Options& o) {
   };
   const auto frame = [&](const ew::Camera& camera, int w, int h, float dt) {
     const ImDrawData* overlay = o.overlay ? ui.build(info, w, h, dt) : nullptr;
-    return renderer.render(scene, camera, w, h, overlay);
+    return renderer.render(scene, camera, w, h, overlay, o.time);
   };
 
   if (command == "frame") {
@@ -158,6 +200,13 @@ int run(const std::string& command, const Options& o) {
   }
   if (o.stats) {
     printStats(renderer.graph.profiler(), o.width, o.height);
+    const ew::GBufferStats& g = renderer.gbuffer.stats();
+    std::printf("instances: %zu drawn, %zu culled, in %zu draw calls (%zu scene items)\n", g.drawn, g.culled, g.drawCalls,
+                scene.items.size());
+    std::printf("textures: %.1f MiB on the GPU, %.1f MiB as RGBA8 (%zu textures)\n", scene.textureBytes() / 1048576.0,
+                scene.textureRgba8Bytes() / 1048576.0, scene.textures.size());
+    std::printf("scene '%s' loaded and uploaded in %.0f ms\n", scene.name.c_str(), loadSeconds * 1000.0);
+    std::printf("effects: %s\n", ew::describeEffects(renderer.effects).c_str());
     printShadowFit(ew::makeFrameInputs(scene, scene.camera, o.width, o.height).lightView, renderer.shadow.settings.size,
                    scene.light.position.y - scene.room.min.y);
   }
@@ -182,7 +231,13 @@ int main(int argc, char** argv) {
   app.add_flag("--gl-debug", o.glDebug, "A GL debug context: every driver message logged, errors fail the run");
   app.add_option("--exposure", o.exposure, "Exposure multiplier before tonemapping")->check(CLI::PositiveNumber);
   app.add_option("--tonemap", o.tonemap, "Tonemap operator: linear, reinhard or aces");
+  app.add_option("--scene", o.scene, "museum (default), test-room, or a .gltf/.glb file");
+  app.add_option("--assets", o.assets, "The baked museum's directory (default: this build's)");
   app.add_option("--model", o.model, "Show this .ewmesh in the middle of the test room");
+  app.add_option("--disable", o.disable, "Effects to turn off: normal-map, specular-map, parallax, pom, aniso, culling, "
+                                          "animation, bloom, shadows")->delimiter(',');
+  app.add_option("--enable", o.enable, "Effects to turn on (after --disable)")->delimiter(',');
+  app.add_option("--time", o.time, "The animation's clock in seconds, for frame (default 0)");
   app.add_option("--eye", o.eye, "Camera position x y z (metres)")->expected(3);
   app.add_option("--look", o.look, "Camera target x y z (metres)")->expected(3);
   bool noOverlay = false;

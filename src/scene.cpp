@@ -136,14 +136,16 @@ Scene makeScene(SceneData&& data, std::string name) {
   }
   s.room = shell ? room : data.bounds;
   s.light = data.lights.front();
+  s.ambient = data.ambient;
   if (data.lights.size() > 1)
-    s.warnings.push_back(std::to_string(data.lights.size()) + " lights: the renderer lights with the first, '" +
-                         std::string("light 0") + "'");
-  // Framing: inside a room, from high in a corner across the hall; else from outside the bounds.
+    s.warnings.push_back(std::to_string(data.lights.size()) + " point lights: the renderer lights with the first only");
+  // Framing: inside a room, from high up at the middle of a long wall, down across the hall (the
+  // museum: all four statues, the raptor and both dragons); else from outside the bounds.
   const glm::vec3 centre = (s.room.min + s.room.max) * 0.5f, extent = s.room.max - s.room.min;
   if (shell) {
-    s.camera.position = {s.room.max.x - 0.08f * extent.x, s.room.min.y + 0.72f * extent.y, s.room.max.z - 0.1f * extent.z};
-    s.camera.target = {centre.x - 0.1f * extent.x, s.room.min.y + 0.1f * extent.y, centre.z - 0.05f * extent.z};
+    s.camera.position = {centre.x, s.room.min.y + 0.87f * extent.y, s.room.max.z - 0.01f * extent.z};
+    s.camera.target = {centre.x, s.room.min.y + 0.07f * extent.y, centre.z - 0.07f * extent.z};
+    s.camera.fovY = glm::radians(66.0f);
     s.camera.farZ = 2.0f * glm::length(extent);
   } else {
     const float radius = std::max(0.5f * glm::length(extent), 1e-3f);

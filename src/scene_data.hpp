@@ -75,6 +75,7 @@ struct SceneData {
   std::vector<ImageData> images;
   std::vector<InstanceData> instances;
   std::vector<PointLight> lights;  // at least one: a default light when the file has none
+  glm::vec3 ambient{0.03f};        // the first light's extras.ambient, if it has one
   Aabb bounds;                     // of every instance in world space
   std::vector<std::string> warnings;  // one line per unsupported feature met, naming the file
 };

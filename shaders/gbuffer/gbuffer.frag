@@ -40,9 +40,10 @@ vec3 surfaceNormal(vec3 n, vec3 face) {
 }
 
 void main() {
-  // Outside any branch: derivatives are only defined in uniform control flow. The maps are all
-  // sampled with the derivatives of the unshifted uv, so the parallax shift cannot make a mip
-  // level jump at its discontinuities.
+  // Outside any branch: derivatives are only defined in uniform control flow. The parallax search
+  // reads the height map with the unshifted uv's derivatives (its loop is not uniform); the maps
+  // below use the shifted uv's own, which llvmpipe's anisotropic filter needs: given the
+  // unshifted ones at a shifted uv it speckles wherever the shift jumps (the tiles' joints).
   vec3 face = cross(dFdx(v_position), dFdy(v_position));
   vec2 dx = dFdx(v_uv), dy = dFdy(v_uv);
 
@@ -61,15 +62,15 @@ void main() {
   }
 
   vec3 albedo = u_albedo;
-  if ((u_maps & MAP_ALBEDO) != 0) albedo *= textureGrad(t_albedoMap, uv, dx, dy).rgb;
+  if ((u_maps & MAP_ALBEDO) != 0) albedo *= texture(t_albedoMap, uv).rgb;
   if (u_checker > 0.0) {
     ivec2 cell = ivec2(floor(uv * u_checker));
     albedo *= ((cell.x + cell.y) & 1) == 0 ? 1.0 : 0.55;
   }
   float specular = u_specular;
-  if ((u_maps & MAP_SPECULAR) != 0) specular *= textureGrad(t_specularMap, uv, dx, dy).r;
+  if ((u_maps & MAP_SPECULAR) != 0) specular *= texture(t_specularMap, uv).r;
   if ((u_maps & MAP_NORMAL) != 0) {
-    vec3 n = decodeNormalMap(textureGrad(t_normalMap, uv, dx, dy), u_normalEncoding, u_normalScale);
+    vec3 n = decodeNormalMap(texture(t_normalMap, uv), u_normalEncoding, u_normalScale);
     N = normalize(T * n.x + B * n.y + N * n.z);
   }
   o_albedo = vec4(albedo, 1.0);

@@ -178,6 +178,12 @@ int bakeModel(const std::filesystem::path& manifest, const std::filesystem::path
   for (const ew::bake::ViewFidelity& v : fid.views) views.push_back(viewFigures(v));
   nlohmann::json overall = viewFigures(fid.overall);
   overall.erase("direction");
+  // One exponent for the whole model (the G-buffer's shininess comes from the material, the
+  // intensity from the specular map): the mean of its materials', weighted by detailed vertices.
+  double shininess = 0.0;
+  for (size_t v = 0; v < d.mesh.vertices.size(); ++v)
+    shininess += d.table[d.materials.empty() ? 0 : static_cast<size_t>(d.materials[v])].shininess;
+  shininess /= static_cast<double>(std::max<size_t>(d.mesh.vertices.size(), 1));
   nlohmann::json figures = {
       {"name", name},
       {"detailedTriangles", d.mesh.indices.size() / 3},
@@ -190,6 +196,7 @@ int bakeModel(const std::filesystem::path& manifest, const std::filesystem::path
       {"atlasGutterViolations", check.gutterViolations},
       {"texture", texture},
       {"rays", maps.rays},
+      {"shininess", std::round(shininess)},
       {"search",
        {{"reach", reach},
         {"missed", maps.missed},

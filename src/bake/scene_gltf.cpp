@@ -142,13 +142,16 @@ void writeSceneGltf(const std::filesystem::path& layoutPath, const std::filesyst
       mat.extras = tinygltf::Value(tinygltf::Value::Object{
           {"specularTexture", tinygltf::Value(w.texture(name + "_specular.dds"))},
           {"heightTexture", tinygltf::Value(w.texture(name + "_height.dds"))},
-          {"parallaxDepth", tinygltf::Value(r.value("depth", 0.0) / period.x)}});  // in uv units
+          {"parallaxDepth", tinygltf::Value(r.value("depth", 0.0) / period.x)},  // in uv units
+          {"shininess", tinygltf::Value(r.value("shininess", 16.0))}});
       w.model.materials.push_back(mat);
       primitives.push_back(w.primitive(piece, static_cast<int>(w.model.materials.size() - 1), 0));
     }
     tinygltf::Node node;
     node.name = "room";
     node.mesh = w.mesh("room", std::move(primitives));
+    // A closed room: it shadows nothing of itself from a light inside, and bounds the shadow map.
+    w.model.meshes[static_cast<size_t>(node.mesh)].extras = tinygltf::Value(tinygltf::Value::Object{{"roomShell", tinygltf::Value(true)}});
     w.model.nodes.push_back(node);
     scene.nodes.push_back(0);
   }
@@ -166,8 +169,11 @@ void writeSceneGltf(const std::filesystem::path& layoutPath, const std::filesyst
     mat.pbrMetallicRoughness.baseColorTexture.index = w.texture(name + "_albedo.dds");
     mat.pbrMetallicRoughness.metallicFactor = 0.0;
     mat.normalTexture.index = w.texture(name + "_normal.dds");
-    // glTF has no slot for a Blinn-Phong specular map; the renderer finds it here.
-    mat.extras = tinygltf::Value(tinygltf::Value::Object{{"specularTexture", tinygltf::Value(w.texture(name + "_specular.dds"))}});
+    // glTF has no slot for a Blinn-Phong specular map and exponent; the renderer finds them here.
+    // The exponent is the bake's (NAME.bake.json): the mean of the model's materials'.
+    const json figures = readJson(models / (name + ".bake.json"));
+    mat.extras = tinygltf::Value(tinygltf::Value::Object{{"specularTexture", tinygltf::Value(w.texture(name + "_specular.dds"))},
+                                                         {"shininess", tinygltf::Value(figures.value("shininess", 32.0))}});
     w.model.materials.push_back(mat);
     const int mesh = w.mesh(name, {w.primitive(f.mesh, static_cast<int>(w.model.materials.size() - 1), 1)});
     // The renderer loads this mesh from its .ewmesh (one read, with the keyframes glTF has no
@@ -211,8 +217,9 @@ void writeSceneGltf(const std::filesystem::path& layoutPath, const std::filesyst
   l.color = {col.x, col.y, col.z};
   l.intensity = light.value("intensity", 1.0);
   const glm::vec3 att = vec3Of(light.value("attenuation", json::array({1, 0, 0})), where + ".light.attenuation");
-  l.extras = tinygltf::Value(tinygltf::Value::Object{
-      {"attenuation", tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(att.x), tinygltf::Value(att.y), tinygltf::Value(att.z)})}});
+  const glm::vec3 amb = vec3Of(light.value("ambient", json::array({0.03, 0.03, 0.03})), where + ".light.ambient");
+  const auto triple = [](glm::vec3 v) { return tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(v.x), tinygltf::Value(v.y), tinygltf::Value(v.z)}); };
+  l.extras = tinygltf::Value(tinygltf::Value::Object{{"attenuation", triple(att)}, {"ambient", triple(amb)}});
   w.model.lights.push_back(l);
   tinygltf::Node lightNode;
   lightNode.name = "light";

@@ -927,8 +927,10 @@ TEST(Museum, LoadsFromEwmeshAndFromTheGltfBuffersAlike) {
     EXPECT_EQ(s->meshes.size(), 5u);
     ASSERT_EQ(s->lights.size(), 1u);
     EXPECT_EQ(s->lights[0].position, glm::vec3(0, 4.5f, 0));
-    EXPECT_EQ(s->lights[0].attenuation, glm::vec3(1, 0.09f, 0.032f));
-    EXPECT_EQ(s->lights[0].intensity, 6.0f);
+    EXPECT_EQ(s->lights[0].attenuation, glm::vec3(1, 0.09f, 0.04f));  // as assets/scene.json says
+    EXPECT_EQ(s->lights[0].intensity, 3.5f);
+    EXPECT_EQ(s->ambient, glm::vec3(0.07f, 0.065f, 0.06f));
+    for (const MeshGroupData& g : s->meshes) EXPECT_EQ(g.roomShell, g.name == "room") << g.name;
     EXPECT_EQ(s->lights[0].color, glm::vec3(1.0f, 0.93f, 0.82f));
     EXPECT_EQ(s->bounds.min, glm::vec3(-10, 0, -7));
     EXPECT_EQ(s->bounds.max, glm::vec3(10, 6, 7));
