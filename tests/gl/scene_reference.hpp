@@ -4,6 +4,7 @@
 #pragma once
 #include <glm/glm.hpp>
 
+#include <array>
 #include <cmath>
 #include <optional>
 #include <vector>
@@ -93,6 +94,12 @@ public:
     return m.checker > 0.0f ? glm::ivec2(glm::floor(h.uv * m.checker)) : glm::ivec2(0);
   }
   const Material& material(const SurfaceHit& h) const { return items_[h.item].material; }
+  // The hit triangle's corners in world space.
+  std::array<glm::vec3, 3> triangle(const SurfaceHit& h) const {
+    const Item& it = items_[h.item];
+    return {it.positions[it.indices[h.triangle * 3]], it.positions[it.indices[h.triangle * 3 + 1]],
+            it.positions[it.indices[h.triangle * 3 + 2]]};
+  }
 
 private:
   struct Item {

@@ -220,6 +220,55 @@ TEST_F(Frame, ShadowLookupMatchesTheCpuPcf) {
   EXPECT_GT(partial, 100) << "the view should hold many PCF edge pixels";
 }
 
+// The polygon offset the shadow pass asks for is what the map holds on top of the true depth:
+// factor * m + units * r (GL 4.5, 14.6.5), with m the triangle's depth slope in window space
+// (between max(|dz/dx|, |dz/dy|) and their length, as an implementation chooses) and r the float
+// depth buffer's step at the triangle's largest depth.
+TEST_F(Frame, ShadowMapHoldsTheAskedPolygonOffset) {
+  ASSERT_TRUE(renderer.render(scene, scene.camera, W, H, nullptr).valid());
+  const ShadowSettings& s = renderer.shadow.settings;
+  ASSERT_GT(s.slopeScale, 0.0f);
+  const FrameInputs f = makeFrameInputs(scene, scene.camera, W, H);
+  const int n = s.size;
+  const auto map = renderer.graph.readRGBA(renderer.graph.find("Shadow.Depth"));
+  const glm::mat4 inv = glm::inverse(f.lightView.viewProj);
+  const glm::vec3 light = scene.light.position;
+  const auto window = [&](glm::vec3 p) {
+    const glm::vec4 c = f.lightView.viewProj * glm::vec4(p, 1.0f);
+    const glm::vec3 d = glm::vec3(c) / c.w;
+    return glm::dvec3((d.x * 0.5 + 0.5) * n, (d.y * 0.5 + 0.5) * n, d.z * 0.5 + 0.5);
+  };
+  int checked = 0, sloped = 0;
+  for (int y = 5; y < n; y += 13)
+    for (int x = 5; x < n; x += 13) {
+      const glm::vec2 ndc = (glm::vec2(x, y) + 0.5f) / static_cast<float>(n) * 2.0f - 1.0f;
+      const glm::vec4 far = inv * glm::vec4(ndc, 1.0f, 1.0f);
+      const glm::vec3 dir = glm::normalize(glm::vec3(far) / far.w - light);
+      const auto h = reference.cast(light, dir, 1e4f, true);
+      if (!h) continue;
+      const auto n1 = reference.cast(light, glm::normalize(dir + glm::vec3(2e-3f, 0, 0)), 1e4f, true);
+      const auto n2 = reference.cast(light, glm::normalize(dir + glm::vec3(0, 0, 2e-3f)), 1e4f, true);
+      if (!n1 || !n2 || n1->triangle != h->triangle || n2->triangle != h->triangle || n1->item != h->item || n2->item != h->item) continue;
+      const double expected = window(h->position).z;
+      if (expected >= 1.0) continue;
+      // The plane z = a x + b y + c through the triangle's window-space corners.
+      const auto tri = reference.triangle(*h);
+      const glm::dvec3 p0 = window(tri[0]), p1 = window(tri[1]), p2 = window(tri[2]);
+      const glm::dvec3 nrm = glm::cross(p1 - p0, p2 - p0);
+      if (std::abs(nrm.z) < 1e-9) continue;  // edge-on
+      const double a = -nrm.x / nrm.z, b = -nrm.y / nrm.z;
+      const double zmax = std::max({p0.z, p1.z, p2.z}), r = std::ldexp(1.0, std::ilogb(zmax) - 23);
+      const double lo = s.slopeScale * std::max(std::abs(a), std::abs(b)), hi = s.slopeScale * std::hypot(a, b) + s.units * r;
+      const double offset = map[static_cast<size_t>(y) * n + x] - expected;
+      ASSERT_GE(offset, 0.95 * lo - 2e-7) << "texel " << x << "," << y;
+      ASSERT_LE(offset, 1.05 * hi + 2e-7) << "texel " << x << "," << y;
+      sloped += lo > 1e-6;
+      ++checked;
+    }
+  EXPECT_GT(checked, 500);
+  EXPECT_GT(sloped, 50) << "some texels should see sloped surfaces, where the slope term dominates";
+}
+
 // Shadow.Depth at every 7th texel against the CPU: the ray from the light through the texel's
 // centre, the nearest caster it meets, projected by the light's matrix. Without polygon offset
 // the two agree to float precision; texels that meet nothing keep the cleared 1.

@@ -168,6 +168,16 @@ TEST_F(LightingHand, MatchesTheHandComputedValues) {
     // Albedo is stored in 10 bits (about 1e-3 relative), the result in half floats (5e-4).
     for (int c = 0; c < 3; ++c) EXPECT_TRUE(test::near(hdr[c], expected[c], 2e-3f)) << "shadow map " << map << " channel " << c;
   }
+  // The light just below the surface's horizon with the eye above: N.H > 0 > N.L, so no
+  // highlight, only ambient.
+  frame.light.position = {5, -0.5f, 0};
+  const TexId shadow = graph.texture("Shadow.Depth", {GL_DEPTH_COMPONENT32F, SizeRule::Fixed, 4, 4});
+  graph.upload(shadow, std::vector<float>(16, 1.0f));
+  LightingPass pass;
+  pass.settings.normalOffset = 0.0f;
+  const auto hdr = graph.readRGBA(pass.add(graph, g, shadow, frame));
+  const glm::vec3 stored(graph.readRGBA(g.albedo)[0], graph.readRGBA(g.albedo)[1], graph.readRGBA(g.albedo)[2]);
+  for (int c = 0; c < 3; ++c) EXPECT_TRUE(test::near(hdr[c], k.ambient[c] * stored[c], 1e-3f)) << "channel " << c;
 }
 
 }  // namespace

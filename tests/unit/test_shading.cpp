@@ -183,6 +183,17 @@ TEST(BlinnPhong, LightStraightAbove) {
 //   red = 0.02 * 0.5 + (0.5 * 0.894427 + 0.241174) * 1.0 * 5 * 0.678607 = 0.01 + 0.688388 * 3.393035 = 2.345723
 //   green = 0.03 * 0.4 + (0.4 * 0.894427 + 0.241174) * 0.9 * 3.393035 = 1.841016
 //   blue = 0.04 * 0.3 + (0.3 * 0.894427 + 0.241174) * 0.8 * 3.393035 = 1.395006
+// The light just below the surface's horizon, the eye above: N.H > 0 but N.L < 0, and a surface
+// the light cannot reach has no highlight either.
+TEST(BlinnPhong, NoHighlightWhereTheLightIsBehindTheSurface) {
+  const PointLight light{{5, -0.5f, 0}, {1, 1, 1}, 10.0f, {1, 0, 0}};
+  const glm::vec3 cam{-1, 3, 0}, L = glm::normalize(light.position), V = glm::normalize(cam);
+  ASSERT_LT(L.y, 0.0f);
+  ASSERT_GT(glm::normalize(L + V).y, 0.3f);
+  const glm::vec3 c = shadePoint({0, 0, 0}, {0, 1, 0}, glm::vec3(0.5f), 1.0f, 4.0f, cam, light, glm::vec3(0.1f), 1.0f);
+  EXPECT_EQ(c, glm::vec3(0.05f));
+}
+
 TEST(BlinnPhong, NLVAndHAllDiffer) {
   const HandShadingCase k;
   for (const auto& [shadow, expected] : {std::pair{1.0f, k.lit}, std::pair{0.5f, k.half}}) {
