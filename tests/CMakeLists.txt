@@ -8,6 +8,7 @@ add_executable(unit_tests
   unit/test_formats.cpp
   unit/test_animation.cpp
   unit/test_gltf_scene.cpp
+  unit/test_culling.cpp
 )
 target_link_libraries(unit_tests PRIVATE edelweiss_core GTest::gtest_main)
 if(EDELWEISS_BAKE_ASSETS)
@@ -50,12 +51,14 @@ add_executable(gl_tests
   gl/test_context.cpp
   gl/test_gbuffer.cpp
   gl/test_materials.cpp
+  gl/test_textures.cpp
+  gl/test_scene_features.cpp
 )
 target_compile_definitions(gl_tests PRIVATE
   EDELWEISS_TEST_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders"
   EDELWEISS_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 target_include_directories(gl_tests PRIVATE gl)
-target_link_libraries(gl_tests PRIVATE edelweiss_core GTest::gtest_main)
+target_link_libraries(gl_tests PRIVATE edelweiss_bake_lib GTest::gtest_main)  # the baker's compressors make test DDS
 gtest_discover_tests(gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "EGL_PLATFORM=surfaceless")
 
 # The executable itself: a headless frame, bad options, and the window path under Xvfb.

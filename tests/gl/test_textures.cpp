@@ -1,0 +1,82 @@
+// DDS textures on the GPU: every mip level goes up block-compressed, byte for byte as the file
+// holds it (read back with glGetCompressedTextureImage), the driver decodes the blocks as
+// libsquish does, and the memory figures are the driver's own.
+#include <random>
+
+#include "gl_test.hpp"
+#include "texture.hpp"
+#include "textures.hpp"
+
+namespace ew {
+namespace {
+
+class Textures : public test::GlTest {};
+
+TEST_F(Textures, DdsLevelsGoUpCompressedAndDecodeAsTheCpuDoes) {
+  const int size = 64;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::vector<glm::vec3> colour(size * size), normals(size * size);
+  std::vector<float> grey(size * size);
+  for (int i = 0; i < size * size; ++i) {
+    const float x = static_cast<float>(i % size) / size, y = static_cast<float>(i / size) / size;
+    colour[i] = glm::vec3(0.5f + 0.5f * std::sin(9 * x), y, u(rng) * 0.3f);
+    normals[i] = glm::normalize(glm::vec3(0.4f * std::sin(7 * y), 0.3f * std::cos(5 * x), 1.0f));
+    grey[i] = 0.5f + 0.4f * std::sin(6 * x + 3 * y);
+  }
+  struct Case {
+    DdsImage dds;
+    bool srgb;
+    GLenum format;
+  };
+  const Case cases[] = {{bake::compressColour(colour, size, true, 1), true, GL_COMPRESSED_SRGB_S3TC_DXT1_EXT},
+                        {bake::compressGrey(grey, size, 1), false, GL_COMPRESSED_RGB_S3TC_DXT1_EXT},
+                        {bake::compressNormalMap(normals, size, 1), false, GL_COMPRESSED_RGBA_S3TC_DXT5_EXT},
+                        {bake::compressHeight(grey, size, 1), false, GL_COMPRESSED_RGBA_S3TC_DXT5_EXT}};
+  for (const Case& c : cases) {
+    ImageData img;
+    img.name = "test.dds";
+    img.dds = c.dds;
+    img.srgb = c.srgb;
+    const GpuTexture t(img, "Test.Dds");
+    EXPECT_EQ(t.format(), c.format);
+    ASSERT_EQ(t.levels(), fullMipCount(size, size));
+    size_t bytes = 0, rgba8 = 0;
+    for (int l = 0; l < t.levels(); ++l) {
+      const int w = std::max(1, size >> l), h = std::max(1, size >> l);
+      const size_t n = levelBytes(c.dds.format, w, h);
+      bytes += n, rgba8 += size_t(w) * h * 4;
+      std::vector<uint8_t> stored(n);
+      glGetCompressedTextureImage(t.id(), l, static_cast<GLsizei>(n), stored.data());
+      EXPECT_TRUE(std::equal(stored.begin(), stored.end(), c.dds.data.begin() + static_cast<std::ptrdiff_t>(levelOffset(c.dds, l))))
+          << "level " << l << " should hold the file's blocks unchanged";
+      // The driver's decode against libsquish's: S3TC leaves the rounding of the 1/3 and 2/3
+      // colours to the decoder, so within 2 levels. An sRGB texture reads back still encoded.
+      std::vector<uint8_t> gpu(size_t(w) * h * 4);
+      glPixelStorei(GL_PACK_ALIGNMENT, 1);
+      glGetTextureImage(t.id(), l, GL_RGBA, GL_UNSIGNED_BYTE, static_cast<GLsizei>(gpu.size()), gpu.data());
+      const std::vector<uint8_t> cpu = bake::decompressLevel(c.dds, l);
+      ASSERT_EQ(cpu.size(), gpu.size());
+      int worst = 0;
+      for (size_t i = 0; i < gpu.size(); ++i) worst = std::max(worst, std::abs(int(gpu[i]) - int(cpu[i])));
+      EXPECT_LE(worst, 2) << "level " << l;
+    }
+    EXPECT_EQ(t.gpuBytes(), bytes);
+    EXPECT_EQ(t.rgba8Bytes(), rgba8);
+  }
+}
+
+TEST_F(Textures, Rgba8GetsAFullMipChain) {
+  ImageData img;
+  img.name = "test.png";
+  img.width = 20, img.height = 6;
+  img.rgba.assign(20 * 6 * 4, 200);
+  const GpuTexture t(img, "Test.Rgba8");
+  EXPECT_EQ(t.format(), GL_RGBA8);
+  EXPECT_EQ(t.levels(), 5);  // 20x6, 10x3, 5x1, 2x1, 1x1
+  EXPECT_EQ(t.gpuBytes(), t.rgba8Bytes());
+  EXPECT_EQ(t.rgba8Bytes(), size_t(4) * (120 + 30 + 5 + 2 + 1));
+}
+
+}  // namespace
+}  // namespace ew

@@ -1,0 +1,43 @@
+// Frustum planes from a view-projection matrix, and the sphere test: spheres wholly outside a
+// plane are culled, everything else is kept (conservative at the corners, never the other way).
+#include <gtest/gtest.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "culling.hpp"
+
+namespace ew {
+namespace {
+
+const glm::mat4 kView = glm::lookAt(glm::vec3(0, 0, 5), glm::vec3(0), glm::vec3(0, 1, 0));
+const glm::mat4 kProj = glm::perspective(glm::radians(60.0f), 1.0f, 0.5f, 50.0f);
+
+TEST(Culling, PlanesAreUnitAndPointInwards) {
+  const Frustum f = frustumFromMatrix(kProj * kView);
+  for (const glm::vec4& p : f.planes) {
+    EXPECT_NEAR(glm::length(glm::vec3(p)), 1.0f, 1e-6f);
+    EXPECT_GT(glm::dot(glm::vec3(p), glm::vec3(0, 0, 0)) + p.w, 0.0f) << "the target is inside every plane";
+  }
+  // The near plane 0.5 in front of the eye, the far plane 50.
+  EXPECT_NEAR(glm::dot(glm::vec3(f.planes[4]), glm::vec3(0, 0, 4.5f)) + f.planes[4].w, 0.0f, 1e-4f);
+  EXPECT_NEAR(glm::dot(glm::vec3(f.planes[5]), glm::vec3(0, 0, -45.0f)) + f.planes[5].w, 0.0f, 1e-3f);
+}
+
+TEST(Culling, SpheresInsideOutsideAndTouching) {
+  const Frustum f = frustumFromMatrix(kProj * kView);
+  EXPECT_TRUE(intersects(f, {{0, 0, 0}, 0.1f}));
+  EXPECT_FALSE(intersects(f, {{0, 0, 8}, 1.0f})) << "behind the eye";
+  EXPECT_FALSE(intersects(f, {{0, 0, -60}, 5.0f})) << "beyond the far plane";
+  EXPECT_TRUE(intersects(f, {{0, 0, -60}, 15.1f})) << "reaching back over the far plane";
+  // The left plane at distance 5 from the eye passes x = -5 tan 30 = -2.887; a sphere whose
+  // surface just reaches over it stays, one just short of it goes.
+  const float edge = -5.0f * std::tan(glm::radians(30.0f)), r = 0.5f;
+  const float d = r / std::cos(glm::radians(30.0f));  // centre-to-plane distance along x
+  EXPECT_TRUE(intersects(f, {{edge - d + 0.01f, 0, 0}, r}));
+  EXPECT_FALSE(intersects(f, {{edge - d - 0.01f, 0, 0}, r}));
+  // Near a corner, outside the frustum but inside every plane's half-space: kept (conservative).
+  EXPECT_TRUE(intersects(f, {{edge - 0.35f, -edge + 0.35f, 0}, 0.45f}));
+}
+
+}  // namespace
+}  // namespace ew
