@@ -89,6 +89,22 @@ void applyEffects(ew::Effects& e, const std::vector<std::string>& names, bool on
   }
 }
 
+std::string mib(size_t bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f MiB", static_cast<double>(bytes) / 1048576.0);
+  return text;
+}
+
+// Number keys 1..9 toggle the effects in the order of kEffectNames (on the key's press).
+void pollEffectKeys(GLFWwindow* window, ew::Effects& effects) {
+  static bool down[std::size(ew::kEffectNames)] = {};
+  for (size_t i = 0; i < std::size(ew::kEffectNames); ++i) {
+    const bool now = glfwGetKey(window, GLFW_KEY_1 + static_cast<int>(i)) == GLFW_PRESS;
+    if (now && !down[i]) ew::setEffect(effects, ew::kEffectNames[i], !ew::effectEnabled(effects, ew::kEffectNames[i]));
+    down[i] = now;
+  }
+}
+
 // The test room's stand-in for the tour: a slow orbit around the centre at eye height 3.2 m.
 ew::Camera orbitCamera(const ew::Scene& scene, float angle) {
   ew::Camera c = scene.camera;
@@ -145,16 +161,31 @@ int run(const std::string& command, const Options& o) {
     if (!ok) throw std::runtime_error(error);
     std::fprintf(stderr, "edelweiss: wrote %s\n", path.c_str());
   };
-  const auto frame = [&](const ew::Camera& camera, int w, int h, float dt) {
-    const ImDrawData* overlay = o.overlay ? ui.build(info, w, h, dt) : nullptr;
-    return renderer.render(scene, camera, w, h, overlay, o.time);
+  // The overlay's lines: what the last frame drew, the textures, the switches (with their keys).
+  const auto describe = [&] {
+    const ew::GBufferStats& g = renderer.gbuffer.stats();
+    info.lines = {std::to_string(g.drawn) + " drawn, " + std::to_string(g.culled) + " culled, " + std::to_string(g.drawCalls) +
+                      " draw calls",
+                  "textures " + mib(scene.textureBytes()) + " (as RGBA8 " + mib(scene.textureRgba8Bytes()) + ")"};
+    std::string keys;
+    for (size_t i = 0; i < std::size(ew::kEffectNames); ++i)
+      keys += std::to_string(i + 1) + (ew::effectEnabled(renderer.effects, ew::kEffectNames[i]) ? "+" : "-") + ew::kEffectNames[i] +
+              (i + 1 < std::size(ew::kEffectNames) ? "  " : "");
+    if (windowed) info.lines.push_back(keys);
+  };
+  const auto frame = [&](const ew::Camera& camera, int w, int h, float dt, double seconds) {
+    const auto overlay = [&] {
+      describe();
+      return ui.build(info, w, h, dt);
+    };
+    return o.overlay ? renderer.render(scene, camera, w, h, overlay, seconds) : renderer.render(scene, camera, w, h, nullptr, seconds);
   };
 
   if (command == "frame") {
     const int frames = std::max(o.frames, 1);
     ew::TexId ldr;
     for (int i = 0; i < frames; ++i) {
-      ldr = frame(scene.camera, o.width, o.height, 1.0f / 60.0f);
+      ldr = frame(scene.camera, o.width, o.height, 1.0f / 60.0f, o.time);
       if (windowed) {
         renderer.present(ldr, o.width, o.height);
         context->swapBuffers();
@@ -169,10 +200,10 @@ int run(const std::string& command, const Options& o) {
     std::filesystem::create_directories(dir);
     for (int i = 0; i < stops; ++i) {
       const float angle = glm::two_pi<float>() * static_cast<float>(i) / static_cast<float>(stops) + 0.6f;
-      info.label = "Test room: shadow map with 3x3 PCF, HDR bloom";
+      info.label = "Every effect on";
       char name[32];
       std::snprintf(name, sizeof name, "tour_%03d.png", i);
-      write(frame(orbitCamera(scene, angle), o.width, o.height, 1.0f), dir / name);
+      write(frame(orbitCamera(scene, angle), o.width, o.height, 1.0f, 0.5 * i), dir / name);
     }
     renderer.graph.profiler().collect(true);
   } else {  // windowed tour: until the window closes (or --seconds pass)
@@ -180,6 +211,7 @@ int run(const std::string& command, const Options& o) {
     auto last = start;
     while (!context->shouldClose()) {
       glfwPollEvents();
+      pollEffectKeys(context->window(), renderer.effects);
       const auto now = std::chrono::steady_clock::now();
       const double t = std::chrono::duration<double>(now - start).count();
       const float dt = std::chrono::duration<float>(now - last).count();
@@ -191,9 +223,9 @@ int run(const std::string& command, const Options& o) {
         glfwWaitEventsTimeout(0.1);
         continue;
       }
-      info.label = "Test room: shadow map with 3x3 PCF, HDR bloom";
+      info.label = "Every effect on (keys 1-9 switch them)";
       info.labelAlpha = static_cast<float>(std::min(t / 2.0, 1.0));  // fade in
-      const ew::TexId ldr = frame(orbitCamera(scene, 0.6f + 0.15f * static_cast<float>(t)), w, h, dt);
+      const ew::TexId ldr = frame(orbitCamera(scene, 0.6f + 0.15f * static_cast<float>(t)), w, h, dt, t);
       renderer.present(ldr, w, h);
       context->swapBuffers();
     }

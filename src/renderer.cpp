@@ -44,7 +44,7 @@ std::string describeEffects(const Effects& e) {
 
 Renderer::Renderer(gl::Profiler::Mode timing) : graph(timing) {}
 
-TexId Renderer::render(Scene& scene, const Camera& camera, int width, int height, const ImDrawData* ui, double seconds) {
+TexId Renderer::render(Scene& scene, const Camera& camera, int width, int height, const OverlayBuilder& ui, double seconds) {
   if (width <= 0 || height <= 0) return {};
   graph.setFrameSize(width, height);
   gbuffer.settings.normalMapping = effects.normalMapping;
@@ -59,7 +59,9 @@ TexId Renderer::render(Scene& scene, const Camera& camera, int width, int height
   const GBufferOut g = gbuffer.add(graph, frame, scene.items);
   const TexId hdr = lighting.add(graph, g, shadowMap, frame);
   const TexId glow = effects.bloom ? bloom.add(graph, hdr).blurV : TexId{};
-  const TexId out = overlay.add(graph, tonemap.add(graph, hdr, glow), ui);
+  const TexId ldr = tonemap.add(graph, hdr, glow);
+  if (graph.profiler().mode() == gl::Profiler::Mode::GpuQuery) graph.profiler().collect(false);
+  const TexId out = ui ? overlay.add(graph, ldr, ui()) : ldr;
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   graph.profiler().collect(false);
   return out;

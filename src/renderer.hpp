@@ -2,6 +2,7 @@
 // renderer owns the passes and the graph, and the effect switches: it applies them to the passes
 // before each frame, so a switch is one field here, whatever pass it reaches.
 #pragma once
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -42,8 +43,10 @@ public:
   explicit Renderer(gl::Profiler::Mode timing);
   // Renders one frame at `seconds` (the animation's clock); returns the image to show:
   // Overlay.LDR with an overlay, else Tonemap.LDR. Returns an invalid TexId (and draws nothing)
-  // when the size is 0 either way (a minimised window).
-  TexId render(Scene& scene, const Camera& camera, int width, int height, const ImDrawData* overlay, double seconds = 0.0);
+  // when the size is 0 either way (a minimised window). `overlay`, when given, is called after
+  // the frame's other passes, so what it shows (times, counts) is this frame's.
+  using OverlayBuilder = std::function<const ImDrawData*()>;
+  TexId render(Scene& scene, const Camera& camera, int width, int height, const OverlayBuilder& overlay, double seconds = 0.0);
   // Copies the image render() returned to the default framebuffer (the window).
   void present(TexId ldr, int windowWidth, int windowHeight);
 

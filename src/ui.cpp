@@ -88,6 +88,7 @@ void Ui::layout(const UiInfo& info, int width, int height, float dt) {
       ImGui::EndTable();
       ImGui::TextDisabled("(%s)", info.profiler->modeName());
     }
+    for (const std::string& line : info.lines) ImGui::TextUnformatted(line.c_str());
   }
   ImGui::End();
 

@@ -3,6 +3,7 @@
 // input; headless, it gets only the frame size and time.
 #pragma once
 #include <string>
+#include <vector>
 
 #include "gl/profiler.hpp"
 
@@ -17,6 +18,7 @@ struct UiInfo {
   float labelAlpha = 1.0f;
   std::string renderer, platform;
   const gl::Profiler* profiler = nullptr;
+  std::vector<std::string> lines;  // below the times: counts, memory, the effect switches
 };
 
 class Ui {

@@ -1,21 +1,41 @@
-// Frame and per-pass times of the test room, headless, with Google Benchmark. Not a test.
+// Frame and per-pass times, headless, with Google Benchmark. Not a test.
 //   build/release/tests/edelweiss_bench --benchmark_format=json
+// The test room and the baked museum (when this build baked it), each at 1280x720 and 320x180;
+// the museum's shadow pass with the static casters cached and drawn every frame; the museum's
+// whole load (files, decode, upload) with the meshes from .ewmesh and from the glTF's buffers.
 // Per-pass times come from the renderer's profiler: glFinish + CPU clock on a software
 // rasteriser, GL timestamp queries on a GPU (see src/gl/profiler.hpp).
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
 #include <memory>
 
 #include "gl/context.hpp"
+#include "gltf_scene.hpp"
 #include "renderer.hpp"
 
 namespace {
 
 struct World {
   std::unique_ptr<ew::gl::Context> context;
-  std::unique_ptr<ew::Scene> scene;
+  std::unique_ptr<ew::Scene> room, museum;
   std::unique_ptr<ew::Renderer> renderer;
 };
+
+#ifdef EDELWEISS_ASSET_DIR
+const std::filesystem::path kMuseum = EDELWEISS_ASSET_DIR "/museum.gltf";
+#else
+const std::filesystem::path kMuseum;
+#endif
+
+std::unique_ptr<ew::Scene> loadMuseum(ew::MeshSource source) {
+  ew::SceneData data;
+  std::string error;
+  ew::GltfLoadOptions o;
+  o.meshSource = source;
+  if (kMuseum.empty() || !ew::loadGltfScene(kMuseum, o, data, error)) return nullptr;
+  return std::make_unique<ew::Scene>(ew::makeScene(std::move(data), "museum"));
+}
 
 World& world() {
   static World w = [] {
@@ -24,7 +44,8 @@ World& world() {
     o.headless = true;
     o.debug = false;
     x.context = ew::gl::Context::create(o);
-    x.scene = std::make_unique<ew::Scene>(ew::makeTestScene());
+    x.room = std::make_unique<ew::Scene>(ew::makeTestScene());
+    x.museum = loadMuseum(ew::MeshSource::Ewmesh);
     x.renderer = std::make_unique<ew::Renderer>(x.context->softwareRenderer() ? ew::gl::Profiler::Mode::CpuSync
                                                                               : ew::gl::Profiler::Mode::GpuQuery);
     benchmark::AddCustomContext("gl_renderer", x.context->renderer());
@@ -35,23 +56,61 @@ World& world() {
   return w;
 }
 
+// Renders frames at range(0) x range(1); range(2): 0 the test room, 1 the museum; range(3): 1 to
+// cache the static shadow casters (the default), 0 to draw them all every frame. The animation's
+// clock advances a frame at 30 fps each time, so the raptor moves as in the tour.
 void frame(benchmark::State& state) {
   World& w = world();
+  ew::Scene* scene = state.range(2) ? w.museum.get() : w.room.get();
+  if (!scene) {
+    state.SkipWithError("no baked museum in this build");
+    return;
+  }
   const int width = static_cast<int>(state.range(0)), height = static_cast<int>(state.range(1));
-  auto& profiler = w.renderer->graph.profiler();
-  w.renderer->render(*w.scene, w.scene->camera, width, height, nullptr);  // allocate and warm up
+  ew::Renderer& r = *w.renderer;
+  r.shadow.settings.cacheStatic = state.range(3) != 0;
+  auto& profiler = r.graph.profiler();
+  double t = 0;
+  r.render(*scene, scene->camera, width, height, nullptr, t);  // allocate and warm up
   glFinish();
   profiler.collect(true);
   profiler.reset();
   for (auto _ : state) {
-    w.renderer->render(*w.scene, w.scene->camera, width, height, nullptr);
+    t += 1.0 / 30.0;
+    r.render(*scene, scene->camera, width, height, nullptr, t);
     glFinish();
   }
   profiler.collect(true);
   for (const auto& pass : profiler.passes()) state.counters[pass + "_ms"] = profiler.figure(pass).meanMs;
+  state.counters["drawn"] = static_cast<double>(r.gbuffer.stats().drawn);
+  state.counters["draw_calls"] = static_cast<double>(r.gbuffer.stats().drawCalls);
+  r.shadow.settings.cacheStatic = true;
 }
 
-BENCHMARK(frame)->Args({1280, 720})->Args({320, 180})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(frame)
+    ->ArgNames({"w", "h", "museum", "cache"})
+    ->Args({1280, 720, 0, 1})
+    ->Args({320, 180, 0, 1})
+    ->Args({1280, 720, 1, 1})
+    ->Args({320, 180, 1, 1})
+    ->Args({1280, 720, 1, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The museum from disk to the GPU: range(0) 1 for the meshes from .ewmesh, 0 from the glTF buffers.
+void museumLoad(benchmark::State& state) {
+  world();
+  for (auto _ : state) {
+    auto scene = loadMuseum(state.range(0) ? ew::MeshSource::Ewmesh : ew::MeshSource::GltfBuffers);
+    glFinish();
+    if (!scene) {
+      state.SkipWithError("no baked museum in this build");
+      return;
+    }
+  }
+}
+
+BENCHMARK(museumLoad)->ArgName("ewmesh")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

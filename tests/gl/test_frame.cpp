@@ -358,7 +358,7 @@ TEST_F(Frame, OverlayDrawsOverTheFrameAndEveryPassIsTimed) {
   const Image8 plain = readbackLDR(renderer.graph, renderer.render(scene, scene.camera, W, H, nullptr));
   Ui ui(nullptr);
   UiInfo info{"test", "Label", 1.0f, "renderer", "platform", &renderer.graph.profiler()};
-  const TexId shown = renderer.render(scene, scene.camera, W, H, ui.build(info, W, H, 0.016f));
+  const TexId shown = renderer.render(scene, scene.camera, W, H, [&] { return ui.build(info, W, H, 0.016f); });
   ASSERT_EQ(renderer.graph.name(shown), "Overlay.LDR");
   const Image8 withText = readbackLDR(renderer.graph, shown);
   EXPECT_EQ(readbackLDR(renderer.graph, renderer.graph.find("Tonemap.LDR")).rgba, plain.rgba)
