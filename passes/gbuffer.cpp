@@ -40,48 +40,66 @@ const char* parallaxModeName(ParallaxMode m) {
   return "?";
 }
 
-namespace {
-constexpr uint8_t kWhite[4] = {255, 255, 255, 255}, kFlat[4] = {128, 128, 255, 255};
-}
-
 GBufferPass::GBufferPass()
-    : program_(buildProgram("GBuffer.Program",
-                            {{GL_VERTEX_SHADER, "gbuffer/gbuffer.vert"}, {GL_FRAGMENT_SHADER, "gbuffer/gbuffer.frag"}},
-                            gbufferDefines())),
-      sampler_(gl::createSampler("GBuffer.MaterialSampler")),
+    : sampler_(gl::createSampler("GBuffer.MaterialSampler")),
       heightSampler_(gl::createSampler("GBuffer.HeightSampler")),
-      white_(kWhite, "GBuffer.White"),
-      flatNormal_(kFlat, "GBuffer.FlatNormal"),
       maxAnisotropy_(maxAnisotropy()) {
-  for (size_t i = 0; i < std::size(kUniforms); ++i) u_[i] = requireUniform(program_, kUniforms[i]);
   for (const GLuint s : {sampler_.id(), heightSampler_.id()}) {
     glSamplerParameteri(s, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
     glSamplerParameteri(s, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glSamplerParameteri(s, GL_TEXTURE_WRAP_S, GL_REPEAT);
     glSamplerParameteri(s, GL_TEXTURE_WRAP_T, GL_REPEAT);
   }
+  variant(0, NORMAL_RGB, ParallaxMode::Off);  // the plain one, so a shader error shows at start-up
 }
 
-void GBufferPass::bindMaterial(const Material& m) const {
-  const GLuint p = program_.id();
+const GBufferPass::Variant& GBufferPass::variant(int maps, int normalEncoding, ParallaxMode parallax) {
+  if (!(maps & MAP_NORMAL)) normalEncoding = NORMAL_RGB;
+  if (!(maps & MAP_HEIGHT)) parallax = ParallaxMode::Off;
+  const int key = maps | normalEncoding << 4 | static_cast<int>(parallax) << 5;
+  if (auto it = variants_.find(key); it != variants_.end()) return it->second;
+  const std::string defines = gbufferDefines() + "#define MATERIAL_MAPS " + std::to_string(maps) + "\n#define NORMAL_ENCODING " +
+                              std::to_string(normalEncoding) + "\n#define PARALLAX_MODE " + std::to_string(static_cast<int>(parallax)) + "\n";
+  gl::Program p = buildProgram("GBuffer.Program." + std::to_string(key),
+                               {{GL_VERTEX_SHADER, "gbuffer/gbuffer.vert"}, {GL_FRAGMENT_SHADER, "gbuffer/gbuffer.frag"}}, defines);
+  Variant v{std::move(p), 0, 0, 0, 0, 0, 0};
+  v.viewProj = requireUniform(v.program, "u_viewProj");
+  v.instanceOffset = requireUniform(v.program, "u_instanceOffset");
+  v.albedo = requireUniform(v.program, "u_albedo");
+  v.specular = requireUniform(v.program, "u_specular");
+  v.shininess = requireUniform(v.program, "u_shininess");
+  v.checker = requireUniform(v.program, "u_checker");
+  if (maps & MAP_NORMAL) v.normalScale = requireUniform(v.program, "u_normalScale");
+  if (parallax != ParallaxMode::Off) {
+    v.cameraPos = requireUniform(v.program, "u_cameraPos");
+    v.parallaxDepth = requireUniform(v.program, "u_parallaxDepth");
+  }
+  return variants_.emplace(key, std::move(v)).first->second;
+}
+
+const GBufferPass::Variant& GBufferPass::bindMaterial(const Material& m, const FrameInputs& frame) {
   int maps = 0;
-  const auto bind = [&](GLuint unit, const GpuTexture* t, const GpuTexture& fallback, int bit, bool enabled) {
-    const bool use = t && enabled;
-    glBindTextureUnit(unit, use ? t->id() : fallback.id());
-    if (use) maps |= bit;
+  const auto bind = [&](GLuint unit, const GpuTexture* t, int bit, bool enabled) {
+    if (!t || !enabled) return;
+    glBindTextureUnit(unit, t->id());
+    maps |= bit;
   };
-  bind(TEX_MATERIAL_ALBEDO, m.albedoMap, white_, MAP_ALBEDO, true);
-  bind(TEX_MATERIAL_NORMAL, m.normalMap, flatNormal_, MAP_NORMAL, settings.normalMapping);
-  bind(TEX_MATERIAL_SPECULAR, m.specularMap, white_, MAP_SPECULAR, settings.specularMapping);
-  bind(TEX_MATERIAL_HEIGHT, m.heightMap, white_, MAP_HEIGHT, m.parallaxDepth > 0.0f);
-  glProgramUniform3fv(p, u_[Albedo], 1, glm::value_ptr(m.albedo));
-  glProgramUniform1f(p, u_[Specular], m.specular);
-  glProgramUniform1f(p, u_[Shininess], m.shininess);
-  glProgramUniform1f(p, u_[Checker], m.checker);
-  glProgramUniform1i(p, u_[Maps], maps);
-  glProgramUniform1i(p, u_[NormalEncoding], m.normalIsDxt5nm ? NORMAL_DXT5NM : NORMAL_RGB);
-  glProgramUniform1f(p, u_[NormalScale], m.normalScale);
-  glProgramUniform1f(p, u_[ParallaxDepth], m.parallaxDepth);
+  bind(TEX_MATERIAL_ALBEDO, m.albedoMap, MAP_ALBEDO, true);
+  bind(TEX_MATERIAL_NORMAL, m.normalMap, MAP_NORMAL, settings.normalMapping);
+  bind(TEX_MATERIAL_SPECULAR, m.specularMap, MAP_SPECULAR, settings.specularMapping);
+  bind(TEX_MATERIAL_HEIGHT, m.heightMap, MAP_HEIGHT, m.parallaxDepth > 0.0f && settings.parallax != ParallaxMode::Off);
+  const Variant& v = variant(maps, m.normalIsDxt5nm ? NORMAL_DXT5NM : NORMAL_RGB, settings.parallax);
+  const GLuint p = v.program.id();
+  glUseProgram(p);
+  glProgramUniformMatrix4fv(p, v.viewProj, 1, GL_FALSE, glm::value_ptr(frame.viewProj));
+  glProgramUniform3fv(p, v.albedo, 1, glm::value_ptr(m.albedo));
+  glProgramUniform1f(p, v.specular, m.specular);
+  glProgramUniform1f(p, v.shininess, m.shininess);
+  glProgramUniform1f(p, v.checker, m.checker);
+  if (v.normalScale >= 0) glProgramUniform1f(p, v.normalScale, m.normalScale);
+  if (v.cameraPos >= 0) glProgramUniform3fv(p, v.cameraPos, 1, glm::value_ptr(frame.cameraPos));
+  if (v.parallaxDepth >= 0) glProgramUniform1f(p, v.parallaxDepth, m.parallaxDepth);
+  return v;
 }
 
 GBufferOut GBufferPass::add(RenderGraph& graph, const FrameInputs& frame, std::span<const DrawItem> items) {
@@ -113,18 +131,13 @@ GBufferOut GBufferPass::add(RenderGraph& graph, const FrameInputs& frame, std::s
   glDepthMask(GL_TRUE);
   glEnable(GL_CULL_FACE);
   glCullFace(GL_BACK);
-  const GLuint p = program_.id();
-  glUseProgram(p);
-  glProgramUniformMatrix4fv(p, u_[ViewProj], 1, GL_FALSE, glm::value_ptr(frame.viewProj));
-  glProgramUniform3fv(p, u_[CameraPos], 1, glm::value_ptr(frame.cameraPos));
-  glProgramUniform1i(p, u_[ParallaxModeU], static_cast<int>(settings.parallax));
   if (maxAnisotropy_ > 1.0f)
     glSamplerParameterf(sampler_.id(), GL_TEXTURE_MAX_ANISOTROPY, std::clamp(settings.anisotropy, 1.0f, maxAnisotropy_));
   for (GLuint unit : {TEX_MATERIAL_ALBEDO, TEX_MATERIAL_NORMAL, TEX_MATERIAL_SPECULAR}) glBindSampler(unit, sampler_.id());
   glBindSampler(TEX_MATERIAL_HEIGHT, heightSampler_.id());
   for (const Batch& b : list.batches) {
-    bindMaterial(*b.material);
-    glProgramUniform1i(p, u_[InstanceOffset], static_cast<GLint>(b.first));
+    const Variant& v = bindMaterial(*b.material, frame);
+    glProgramUniform1i(v.program.id(), v.instanceOffset, static_cast<GLint>(b.first));
     b.mesh->drawInstanced(static_cast<GLsizei>(b.count));
   }
   for (GLuint unit : {TEX_MATERIAL_ALBEDO, TEX_MATERIAL_NORMAL, TEX_MATERIAL_SPECULAR, TEX_MATERIAL_HEIGHT}) glBindSampler(unit, 0);

@@ -9,6 +9,7 @@
 // output locations (GBUFFER_*_SLOT) and the debug views are all derived from it.
 #pragma once
 #include <iterator>
+#include <map>
 #include <span>
 #include <string>
 
@@ -67,21 +68,25 @@ public:
   GBufferOut add(RenderGraph& graph, const FrameInputs& frame, std::span<const DrawItem> items);
   GBufferSettings settings;
   const GBufferStats& stats() const { return stats_; }  // of the last add()
+  size_t programs() const { return variants_.size(); }  // the variants compiled so far
 
 private:
-  void bindMaterial(const Material& m) const;
-  gl::Program program_;
-  static constexpr const char* kUniforms[] = {"u_viewProj", "u_instanceOffset", "u_cameraPos", "u_albedo", "u_specular",
-                                              "u_shininess", "u_checker", "u_maps", "u_normalEncoding", "u_normalScale",
-                                              "u_parallaxDepth", "u_parallaxMode"};
-  enum { ViewProj, InstanceOffset, CameraPos, Albedo, Specular, Shininess, Checker, Maps, NormalEncoding, NormalScale,
-         ParallaxDepth, ParallaxModeU };
-  GLint u_[std::size(kUniforms)];
+  // One program per combination of maps, normal encoding and parallax mode a material needs
+  // (MATERIAL_MAPS, NORMAL_ENCODING, PARALLAX_MODE defines), compiled when first drawn: llvmpipe
+  // runs both sides of a branch on a uniform, texture lookups and all, so a plain material pays
+  // nothing for the maps it lacks.
+  struct Variant {
+    gl::Program program;
+    GLint viewProj, instanceOffset, albedo, specular, shininess, checker;
+    GLint normalScale = -1, cameraPos = -1, parallaxDepth = -1;  // only where the variant uses them
+  };
+  const Variant& variant(int maps, int normalEncoding, ParallaxMode parallax);
+  const Variant& bindMaterial(const Material& m, const FrameInputs& frame);
+  std::map<int, Variant> variants_;
   // Anisotropic for the maps that are seen; plain trilinear for the height map, which the parallax
   // search reads up to 33 times a fragment.
   gl::Sampler sampler_, heightSampler_;
   InstanceBuffer instances_{"GBuffer.Instances"};
-  GpuTexture white_, flatNormal_;  // stand-ins for the maps a material lacks
   float maxAnisotropy_;
   GBufferStats stats_;
 };

@@ -18,16 +18,19 @@ layout(binding = TEX_MATERIAL_NORMAL) uniform sampler2D t_normalMap;
 layout(binding = TEX_MATERIAL_SPECULAR) uniform sampler2D t_specularMap;
 layout(binding = TEX_MATERIAL_HEIGHT) uniform sampler2D t_heightMap;
 
-uniform vec3 u_cameraPos;
 uniform vec3 u_albedo;
 uniform float u_specular;
 uniform float u_shininess;
 uniform float u_checker;  // cells per uv unit; 0 = plain
-uniform int u_maps;       // MAP_* bits: the maps to sample
-uniform int u_normalEncoding;
+// MATERIAL_MAPS (MAP_* bits), NORMAL_ENCODING and PARALLAX_MODE come from GBufferPass: one
+// program per combination a material needs, so none runs code for maps it does not have.
+#if (MATERIAL_MAPS & MAP_NORMAL) != 0
 uniform float u_normalScale;
+#endif
+#if PARALLAX_MODE != PARALLAX_OFF
+uniform vec3 u_cameraPos;
 uniform float u_parallaxDepth;
-uniform int u_parallaxMode;
+#endif
 
 // The interpolated normal, made unit; the triangle's own (facing the camera: back faces are
 // culled) when a mesh brings a zero or non-finite one, so no NaN reaches the G-buffer and from
@@ -54,25 +57,32 @@ void main() {
 
   // Parallax first: every map below is fetched at the shifted uv.
   vec2 uv = v_uv;
-  if ((u_maps & MAP_HEIGHT) != 0 && u_parallaxMode != PARALLAX_OFF) {
-    vec3 V = normalize(u_cameraPos - v_position);
-    vec3 v = vec3(dot(V, T), dot(V, B), dot(V, N));
-    uv = u_parallaxMode == PARALLAX_OCCLUSION ? parallaxOcclusion(t_heightMap, uv, v, u_parallaxDepth, dx, dy)
-                                              : parallaxOffset(t_heightMap, uv, v, u_parallaxDepth, dx, dy);
-  }
+#if PARALLAX_MODE != PARALLAX_OFF
+  vec3 V = normalize(u_cameraPos - v_position);
+  vec3 v = vec3(dot(V, T), dot(V, B), dot(V, N));
+#if PARALLAX_MODE == PARALLAX_OCCLUSION
+  uv = parallaxOcclusion(t_heightMap, uv, v, u_parallaxDepth, dx, dy);
+#else
+  uv = parallaxOffset(t_heightMap, uv, v, u_parallaxDepth, dx, dy);
+#endif
+#endif
 
   vec3 albedo = u_albedo;
-  if ((u_maps & MAP_ALBEDO) != 0) albedo *= texture(t_albedoMap, uv).rgb;
+#if (MATERIAL_MAPS & MAP_ALBEDO) != 0
+  albedo *= texture(t_albedoMap, uv).rgb;
+#endif
   if (u_checker > 0.0) {
     ivec2 cell = ivec2(floor(uv * u_checker));
     albedo *= ((cell.x + cell.y) & 1) == 0 ? 1.0 : 0.55;
   }
   float specular = u_specular;
-  if ((u_maps & MAP_SPECULAR) != 0) specular *= texture(t_specularMap, uv).r;
-  if ((u_maps & MAP_NORMAL) != 0) {
-    vec3 n = decodeNormalMap(texture(t_normalMap, uv), u_normalEncoding, u_normalScale);
-    N = normalize(T * n.x + B * n.y + N * n.z);
-  }
+#if (MATERIAL_MAPS & MAP_SPECULAR) != 0
+  specular *= texture(t_specularMap, uv).r;
+#endif
+#if (MATERIAL_MAPS & MAP_NORMAL) != 0
+  vec3 n = decodeNormalMap(texture(t_normalMap, uv), NORMAL_ENCODING, u_normalScale);
+  N = normalize(T * n.x + B * n.y + N * n.z);
+#endif
   o_albedo = vec4(albedo, 1.0);
   o_normal = vec4(N, 0.0);
   o_specular = vec4(specular, u_shininess / SHININESS_SCALE, 0.0, 0.0);
