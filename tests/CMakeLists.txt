@@ -63,8 +63,14 @@ gtest_discover_tests(gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "EGL_P
 
 # The executable itself: a headless frame, bad options, and the window path under Xvfb.
 add_test(NAME cli.frame_writes_png
-  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:edelweiss> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_frame.png
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:edelweiss> -DSCENE=test-room -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_frame.png
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_frame.cmake)
+if(EDELWEISS_BAKE_ASSETS)  # the default scene, the baked museum, exists only where the build baked it
+  add_test(NAME cli.frame_of_the_museum
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:edelweiss> -DSCENE=museum -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_museum.png
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_frame.cmake)
+  set_tests_properties(cli.frame_of_the_museum PROPERTIES DEPENDS assets.scene_validates)
+endif()
 # Bad input: each gives one message naming what is wrong, and a non-zero exit.
 function(cli_fails name expect)
   cmake_parse_arguments(F "" "ENV" "ARGS" ${ARGN})
@@ -78,6 +84,24 @@ cli_fails(names_a_missing_output_directory "edelweiss: /nonexistent-edelweiss/x.
           ARGS --headless --width 32 --height 18 frame --out /nonexistent-edelweiss/x.png)
 cli_fails(names_a_missing_shader "cannot read shader file '[a-z/]+\\.vert' \\(shader root /nonexistent-edelweiss\\)"
           ENV EDELWEISS_SHADERS=/nonexistent-edelweiss ARGS --headless --width 32 --height 18 frame)
+# A user's glTF: drawn, with one warning line per unsupported feature, however often it occurs.
+function(cli_expect name)
+  cmake_parse_arguments(F "" "" "ARGS;EXPECT" ${ARGN})
+  add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:edelweiss> "-DARGS=${F_ARGS}" "-DEXPECT=${F_EXPECT}"
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.cmake)
+endfunction()
+cli_expect(draws_a_user_gltf ARGS --headless --gl-debug --width 160 --height 90 --scene ${CMAKE_CURRENT_SOURCE_DIR}/data/box.gltf
+           --stats frame --out ${CMAKE_CURRENT_BINARY_DIR}/cli_box.png
+           EXPECT "instances: 2 drawn, 0 culled, in 2 draw calls" "wrote [^\n]*cli_box.png")
+cli_expect(warns_once_per_unsupported_feature ARGS --headless --gl-debug --width 160 --height 90 --scene
+           ${CMAKE_CURRENT_SOURCE_DIR}/data/skinned.gltf frame --frames 3
+           EXPECT "warning: [^\n]*skinned.gltf: skins are not supported" "warning: [^\n]*skinned.gltf: animations are not supported")
+cli_fails(names_a_missing_museum "no museum at /nonexistent-edelweiss/museum.gltf: bake it with"
+          ARGS --headless --width 32 --height 18 --assets /nonexistent-edelweiss frame)
+cli_fails(names_a_bad_scene "--scene nowhere: not a scene name \\(museum, test-room\\) nor a .gltf or .glb file"
+          ARGS --headless --width 32 --height 18 --scene nowhere frame)
+cli_fails(names_an_unknown_effect "unknown effect 'glow' \\(normal-map, specular-map, parallax, pom, aniso, culling, animation, bloom, shadows\\)"
+          ARGS --headless --width 32 --height 18 --disable glow frame)
 find_program(XVFB_RUN xvfb-run)
 if(XVFB_RUN)
   add_test(NAME cli.window_matches_headless

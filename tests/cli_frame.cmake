@@ -1,6 +1,7 @@
-# `edelweiss frame` writes a PNG of the asked size and leaves no temporary file behind.
+# `edelweiss frame` of SCENE writes a PNG of the asked size, prints every pass and the drawn and
+# culled counts with --stats, and leaves no temporary file behind.
 file(REMOVE "${OUT}")
-execute_process(COMMAND "${EXE}" --headless --gl-debug --width 320 --height 180 --stats frame --out "${OUT}"
+execute_process(COMMAND "${EXE}" --headless --gl-debug --width 320 --height 180 --scene ${SCENE} --stats frame --out "${OUT}"
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "edelweiss frame failed (${rc}):\n${out}\n${err}")
@@ -18,6 +19,9 @@ foreach(pass Shadow GBuffer Lighting Bloom Tonemap Overlay)
     message(FATAL_ERROR "--stats printed no time for ${pass}:\n${out}")
   endif()
 endforeach()
+if(NOT out MATCHES "instances: [0-9]+ drawn, [0-9]+ culled, in [0-9]+ draw calls")
+  message(FATAL_ERROR "--stats printed no drawn and culled counts:\n${out}")
+endif()
 get_filename_component(dir "${OUT}" DIRECTORY)
 file(GLOB leftovers "${dir}/.*partial*")
 if(leftovers)
