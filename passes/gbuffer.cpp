@@ -62,9 +62,8 @@ const GBufferPass::Variant& GBufferPass::variant(int maps, int normalEncoding, P
                               std::to_string(normalEncoding) + "\n#define PARALLAX_MODE " + std::to_string(static_cast<int>(parallax)) + "\n";
   gl::Program p = buildProgram("GBuffer.Program." + std::to_string(key),
                                {{GL_VERTEX_SHADER, "gbuffer/gbuffer.vert"}, {GL_FRAGMENT_SHADER, "gbuffer/gbuffer.frag"}}, defines);
-  Variant v{std::move(p), 0, 0, 0, 0, 0, 0};
+  Variant v{std::move(p), 0, 0, 0, 0, 0};
   v.viewProj = requireUniform(v.program, "u_viewProj");
-  v.instanceOffset = requireUniform(v.program, "u_instanceOffset");
   v.albedo = requireUniform(v.program, "u_albedo");
   v.specular = requireUniform(v.program, "u_specular");
   v.shininess = requireUniform(v.program, "u_shininess");
@@ -124,7 +123,6 @@ GBufferOut GBufferPass::add(RenderGraph& graph, const FrameInputs& frame, std::s
   const DrawList list = buildDrawList(items, settings.culling ? &frustum : nullptr);
   stats_ = {list.drawn(), list.culled, list.batches.size()};
   instances_.upload(list.instances);
-  instances_.bind();
 
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
@@ -136,9 +134,8 @@ GBufferOut GBufferPass::add(RenderGraph& graph, const FrameInputs& frame, std::s
   for (GLuint unit : {TEX_MATERIAL_ALBEDO, TEX_MATERIAL_NORMAL, TEX_MATERIAL_SPECULAR}) glBindSampler(unit, sampler_.id());
   glBindSampler(TEX_MATERIAL_HEIGHT, heightSampler_.id());
   for (const Batch& b : list.batches) {
-    const Variant& v = bindMaterial(*b.material, frame);
-    glProgramUniform1i(v.program.id(), v.instanceOffset, static_cast<GLint>(b.first));
-    b.mesh->drawInstanced(static_cast<GLsizei>(b.count));
+    bindMaterial(*b.material, frame);
+    instances_.draw(b);
   }
   for (GLuint unit : {TEX_MATERIAL_ALBEDO, TEX_MATERIAL_NORMAL, TEX_MATERIAL_SPECULAR, TEX_MATERIAL_HEIGHT}) glBindSampler(unit, 0);
   glDisable(GL_CULL_FACE);

@@ -77,7 +77,7 @@ private:
   // nothing for the maps it lacks.
   struct Variant {
     gl::Program program;
-    GLint viewProj, instanceOffset, albedo, specular, shininess, checker;
+    GLint viewProj, albedo, specular, shininess, checker;
     GLint normalScale = -1, cameraPos = -1, parallaxDepth = -1;  // only where the variant uses them
   };
   const Variant& variant(int maps, int normalEncoding, ParallaxMode parallax);

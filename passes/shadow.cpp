@@ -10,13 +10,11 @@ namespace ew {
 ShadowPass::ShadowPass()
     : program_(buildProgram("Shadow.Program", {{GL_VERTEX_SHADER, "shadow/shadow.vert"},
                                                {GL_FRAGMENT_SHADER, "shadow/shadow.frag"}})),
-      uLightViewProj_(requireUniform(program_, "u_lightViewProj")),
-      uInstanceOffset_(requireUniform(program_, "u_instanceOffset")) {}
+      uLightViewProj_(requireUniform(program_, "u_lightViewProj")) {}
 
 void ShadowPass::draw(const DrawList& list, const LightView& light) {
   if (list.batches.empty()) return;
   instances_.upload(list.instances);
-  instances_.bind();
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDepthMask(GL_TRUE);
@@ -26,10 +24,7 @@ void ShadowPass::draw(const DrawList& list, const LightView& light) {
   const GLuint p = program_.id();
   glUseProgram(p);
   glProgramUniformMatrix4fv(p, uLightViewProj_, 1, GL_FALSE, glm::value_ptr(light.viewProj));
-  for (const Batch& b : list.batches) {
-    glProgramUniform1i(p, uInstanceOffset_, static_cast<GLint>(b.first));
-    b.mesh->drawInstanced(static_cast<GLsizei>(b.count));
-  }
+  for (const Batch& b : list.batches) instances_.draw(b);
   glDisable(GL_POLYGON_OFFSET_FILL);
 }
 

@@ -38,7 +38,7 @@ public:
 private:
   void draw(const DrawList& list, const LightView& light);
   gl::Program program_;
-  GLint uLightViewProj_, uInstanceOffset_;
+  GLint uLightViewProj_;
   InstanceBuffer instances_{"Shadow.Instances"};
   uint64_t cachedKey_ = 0;  // of the light and static casters Shadow.Static holds; 0 = none
   ShadowStats stats_;

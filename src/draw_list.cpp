@@ -8,9 +8,9 @@ namespace ew {
 
 InstanceTransform instanceTransform(const glm::mat4& model) {
   const glm::mat3 m(model);
-  glm::mat4 normal(glm::transpose(glm::inverse(m)));
-  normal[3][3] = glm::determinant(m) < 0.0f ? -1.0f : 1.0f;  // a mirror flips the bitangent
-  return {model, normal};
+  const glm::mat3 n = glm::transpose(glm::inverse(m));
+  const float mirror = glm::determinant(m) < 0.0f ? -1.0f : 1.0f;  // a mirror flips the bitangent
+  return {model, {glm::vec4(n[0], mirror), glm::vec4(n[1], 0.0f), glm::vec4(n[2], 0.0f)}};
 }
 
 DrawList buildDrawList(std::span<const DrawItem> items, const Frustum* frustum, const std::function<bool(const DrawItem&)>& keep) {
@@ -46,7 +46,5 @@ void InstanceBuffer::upload(std::span<const InstanceTransform> instances) {
   }
   if (!instances.empty()) glNamedBufferSubData(buffer_.id(), 0, static_cast<GLsizeiptr>(instances.size_bytes()), instances.data());
 }
-
-void InstanceBuffer::bind() const { glBindBufferBase(GL_SHADER_STORAGE_BUFFER, SSBO_INSTANCES, buffer_.id()); }
 
 }  // namespace ew

@@ -1,5 +1,5 @@
 // Instances grouped for drawing: every item that shares a mesh and a material joins one batch,
-// drawn with one instanced call whose per-instance transforms come from a shader storage buffer
+// drawn with one instanced call whose per-instance transforms are vertex attributes with a divisor
 // (shaders/common/instances.glsl). The four Anubis statues are one call, the dragons another.
 // Culling, when asked for, leaves out the items whose bounding sphere lies outside the frustum.
 #pragma once
@@ -13,12 +13,12 @@
 
 namespace ew {
 
-// std430 layout of instances.glsl's Instance.
+// One instance's attributes (shaders/common/instances.glsl).
 struct InstanceTransform {
   glm::mat4 model;
-  glm::mat4 normal;  // upper 3x3: inverse transpose of the model's; [3][3]: the sign of its determinant
+  glm::vec4 normal[3];  // columns of the model's inverse transpose; normal[0].w: the sign of its determinant
 };
-static_assert(sizeof(InstanceTransform) == 128);
+static_assert(sizeof(InstanceTransform) == 112);
 InstanceTransform instanceTransform(const glm::mat4& model);
 
 struct Batch {
@@ -38,12 +38,13 @@ struct DrawList {
 DrawList buildDrawList(std::span<const DrawItem> items, const Frustum* frustum,
                        const std::function<bool(const DrawItem&)>& keep = {});
 
-// A shader storage buffer of InstanceTransforms, grown as needed, bound at SSBO_INSTANCES.
+// A buffer of InstanceTransforms, grown as needed, that a pass fills once a frame and draws
+// every batch from (GpuMesh::drawInstanced with the batch's offset).
 class InstanceBuffer {
 public:
   explicit InstanceBuffer(std::string_view label) : buffer_(gl::createBuffer(label)) {}
   void upload(std::span<const InstanceTransform> instances);
-  void bind() const;
+  void draw(const Batch& batch) const { batch.mesh->drawInstanced(buffer_.id(), batch.first * sizeof(InstanceTransform), batch.count); }
 
 private:
   gl::Buffer buffer_;

@@ -8,6 +8,13 @@
 
 namespace ew {
 
+bool checkOutputPath(const std::filesystem::path& path, std::string& error) {
+  const std::filesystem::path dir = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
+  if (std::filesystem::is_directory(dir)) return true;
+  error = path.string() + ": the directory " + dir.string() + " does not exist";
+  return false;
+}
+
 namespace {
 // GL stores rows bottom-up; image files top-down.
 template <class T>
@@ -23,11 +30,7 @@ std::vector<T> flipRows(const std::vector<T>& in, int width, int height) {
 bool writePixels(const std::filesystem::path& path, int width, int height, OIIO::TypeDesc stored,
                  OIIO::TypeDesc given, const void* pixels, std::string& error) {
   namespace fs = std::filesystem;
-  const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
-  if (!fs::is_directory(dir)) {
-    error = path.string() + ": the directory " + dir.string() + " does not exist";
-    return false;
-  }
+  if (!checkOutputPath(path, error)) return false;
   // partialPath keeps the extension: OpenImageIO picks the format from it.
   const fs::path tmp = partialPath(path);
   auto out = OIIO::ImageOutput::create(path.string());

@@ -23,6 +23,10 @@ struct ImageF {
 Image8 readbackLDR(const RenderGraph& graph, TexId ldr);
 ImageF readbackHDR(const RenderGraph& graph, TexId hdr);
 
+// False, with `error` naming the file, when `path` cannot be an output (its directory is missing):
+// checked before a long render, not after it.
+bool checkOutputPath(const std::filesystem::path& path, std::string& error);
+
 // Returns false and sets `error` (naming the file) when the image cannot be written. Float
 // images are stored as half floats (EXR and the like).
 bool writeImage(const std::filesystem::path& path, const Image8& image, std::string& error);

@@ -130,6 +130,8 @@ int run(const std::string& command, const Options& o) {
   ew::Tonemap op;
   if (!ew::parseTonemap(o.tonemap, op))
     throw std::runtime_error("unknown tonemap operator '" + o.tonemap + "' (linear, reinhard, aces)");
+  std::string outError;
+  if (command == "frame" && !o.out.empty() && !ew::checkOutputPath(o.out, outError)) throw std::runtime_error(outError);
   ew::gl::ContextOptions co;
   co.headless = o.headless;
   co.debug = o.glDebug;
@@ -150,7 +152,7 @@ int run(const std::string& command, const Options& o) {
   if (o.eye.size() == 3) scene.camera.position = {o.eye[0], o.eye[1], o.eye[2]};
   if (o.look.size() == 3) scene.camera.target = {o.look[0], o.look[1], o.look[2]};
   ew::Ui ui(context->window());
-  ew::UiInfo info{scene.name, "", 1.0f, context->renderer(), context->platform(), &renderer.graph.profiler()};
+  ew::UiInfo info{scene.name, "", 1.0f, context->renderer(), context->platform(), &renderer.graph.profiler(), {}};
 
   // An EXR gets the linear HDR frame (Lighting.HDR); anything else the displayed sRGB image.
   const auto write = [&](ew::TexId ldr, const std::filesystem::path& path) {

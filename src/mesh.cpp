@@ -12,6 +12,10 @@
 
 namespace ew {
 
+namespace {
+constexpr GLsizei kInstanceStride = 112;  // sizeof(InstanceTransform), src/draw_list.hpp
+}
+
 void computeTangents(MeshData& mesh) {
   const size_t n = mesh.vertices.size();
   std::vector<glm::vec3> tan(n, glm::vec3(0.0f)), bitan(n, glm::vec3(0.0f));
@@ -151,6 +155,10 @@ GpuMesh::GpuMesh(const MeshData& data, std::string_view name, bool animated, con
     glVertexArrayAttribBinding(vao, loc, binding);
   };
   attrib(ATTR_UV, 2, offsetof(Vertex, uv), 0);
+  // The instance attributes: InstanceTransform (src/draw_list.hpp), one per instance.
+  for (GLuint c = 0; c < 4; ++c) attrib(ATTR_INSTANCE_MODEL + c, 4, c * 16, VERTEX_BINDING_INSTANCES);
+  for (GLuint c = 0; c < 3; ++c) attrib(ATTR_INSTANCE_NORMAL + c, 4, 64 + c * 16, VERTEX_BINDING_INSTANCES);
+  glVertexArrayBindingDivisor(vao, VERTEX_BINDING_INSTANCES, 1);
   attrib(ATTR_HANDEDNESS, 1, offsetof(Vertex, tangent) + 12, 0);
   if (animated) {
     animatedVertices_ = gl::createBuffer(name_ + ".AnimatedVertices");
@@ -170,9 +178,10 @@ GpuMesh::GpuMesh(const MeshData& data, std::string_view name, bool animated, con
   }
 }
 
-void GpuMesh::drawInstanced(GLsizei instances) const {
+void GpuMesh::drawInstanced(GLuint instances, size_t offset, uint32_t count) const {
+  glVertexArrayVertexBuffer(vao_.id(), VERTEX_BINDING_INSTANCES, instances, static_cast<GLintptr>(offset), kInstanceStride);
   glBindVertexArray(vao_.id());
-  glDrawElementsInstanced(GL_TRIANGLES, indexCount_, GL_UNSIGNED_INT, nullptr, instances);
+  glDrawElementsInstanced(GL_TRIANGLES, indexCount_, GL_UNSIGNED_INT, nullptr, static_cast<GLsizei>(count));
 }
 
 void GpuMesh::update(std::span<const KeyVertex> v) const {

@@ -53,8 +53,8 @@ public:
   GpuMesh(const MeshData& data, std::string_view name, bool animated = false);
   // Bounds to use instead of the vertices' own: an animated mesh's must hold every pose.
   GpuMesh(const MeshData& data, std::string_view name, bool animated, const BoundingSphere& bounds, const Aabb& box);
-  void draw() const { drawInstanced(1); }
-  void drawInstanced(GLsizei instances) const;
+  // Draws `count` instances whose InstanceTransforms lie at `offset` in `instances`.
+  void drawInstanced(GLuint instances, size_t offset, uint32_t count) const;
   // The animated stream: vertexCount() vertices.
   void update(std::span<const KeyVertex> vertices) const;
   const BoundingSphere& bounds() const { return bounds_; }

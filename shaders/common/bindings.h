@@ -12,8 +12,12 @@
 #define ATTR_UV 3
 #define ATTR_HANDEDNESS 4
 
-// Per-instance transforms of the geometry and shadow passes (shader storage buffer).
-#define SSBO_INSTANCES 0
+// Per-instance transforms of the geometry and shadow passes: vertex attributes with a divisor of
+// 1 from the pass's instance buffer (src/draw_list.hpp: InstanceTransform). The model matrix takes
+// four locations, the normal matrix three.
+#define ATTR_INSTANCE_MODEL 5
+#define ATTR_INSTANCE_NORMAL 9
+#define VERTEX_BINDING_INSTANCES 2
 
 // Material maps of the geometry pass.
 #define TEX_MATERIAL_ALBEDO 5

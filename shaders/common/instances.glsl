@@ -1,10 +1,10 @@
-// Per-instance transforms (src/draw_list.hpp: InstanceTransform), one entry per drawn instance;
-// a batch's instances start at u_instanceOffset.
-struct Instance {
-  mat4 model;
-  mat4 normal;  // upper 3x3: the normal matrix; [3][3]: the sign of the model's determinant
-};
-layout(std430, binding = SSBO_INSTANCES) readonly buffer Instances { Instance instances[]; };
-uniform int u_instanceOffset;
+// Per-instance transforms (src/draw_list.hpp: InstanceTransform), fed as vertex attributes that
+// advance once per instance: the vertex fetch path, which llvmpipe runs far faster than a shader
+// storage buffer read per vertex.
+layout(location = ATTR_INSTANCE_MODEL) in mat4 a_model;
+layout(location = ATTR_INSTANCE_NORMAL) in vec4 a_normal0;  // w: the sign of the model's determinant
+layout(location = ATTR_INSTANCE_NORMAL + 1) in vec4 a_normal1;
+layout(location = ATTR_INSTANCE_NORMAL + 2) in vec4 a_normal2;
 
-Instance thisInstance() { return instances[u_instanceOffset + gl_InstanceID]; }
+mat3 instanceNormalMatrix() { return mat3(a_normal0.xyz, a_normal1.xyz, a_normal2.xyz); }
+float instanceMirror() { return a_normal0.w; }

@@ -16,12 +16,11 @@ out float v_handedness;  // the bitangent's sign, a mirrored instance's flip inc
 out vec2 v_uv;
 
 void main() {
-  Instance inst = thisInstance();
-  vec4 world = inst.model * vec4(a_position, 1.0);
+  vec4 world = a_model * vec4(a_position, 1.0);
   v_position = world.xyz;
-  v_normal = mat3(inst.normal) * a_normal;
-  v_tangent = mat3(inst.model) * a_tangent;
-  v_handedness = a_handedness * inst.normal[3][3];
+  v_normal = instanceNormalMatrix() * a_normal;
+  v_tangent = mat3(a_model) * a_tangent;
+  v_handedness = a_handedness * instanceMirror();
   v_uv = a_uv;
   gl_Position = u_viewProj * world;
 }
