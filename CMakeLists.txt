@@ -52,6 +52,8 @@ add_library(edelweiss_core STATIC
   src/dds.cpp
   src/gltf_scene.cpp
   src/ui.cpp
+  src/tour.cpp
+  src/video.cpp
   passes/shadow.cpp
   passes/gbuffer.cpp
   passes/lighting.cpp
@@ -74,7 +76,8 @@ add_executable(edelweiss src/main.cpp)
 target_compile_options(edelweiss PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(edelweiss PRIVATE edelweiss_core CLI11::CLI11)
 # Where `edelweiss` finds the museum by default: this build's baked assets (--assets for others).
-target_compile_definitions(edelweiss PRIVATE EDELWEISS_ASSET_DIR="${CMAKE_BINARY_DIR}/assets")
+target_compile_definitions(edelweiss PRIVATE EDELWEISS_ASSET_DIR="${CMAKE_BINARY_DIR}/assets"
+                                             EDELWEISS_TOUR_FILE="${CMAKE_SOURCE_DIR}/assets/tour.txt")
 
 # The asset baker: sculpts, reduction, atlas, baking, compression, the scene.
 add_library(edelweiss_bake_lib STATIC

@@ -1,7 +1,10 @@
 #include "image_io.hpp"
 
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <system_error>
 
 #include "file_io.hpp"
@@ -64,6 +67,23 @@ Image8 readbackLDR(const RenderGraph& graph, TexId ldr) {
 ImageF readbackHDR(const RenderGraph& graph, TexId hdr) {
   const glm::ivec2 s = graph.size(hdr);
   return {s.x, s.y, flipRows(graph.readRGBA(hdr), s.x, s.y)};
+}
+
+Image8 tileImages(const std::vector<Image8>& tiles, int columns) {
+  if (tiles.empty() || columns < 1) return {};
+  const int w = tiles[0].width, h = tiles[0].height;
+  const int rows = (static_cast<int>(tiles.size()) + columns - 1) / columns;
+  const int cols = std::min(columns, static_cast<int>(tiles.size()));
+  OIIO::ImageBuf sheet(OIIO::ImageSpec(w * cols, h * rows, 4, OIIO::TypeDesc::UINT8));
+  OIIO::ImageBufAlgo::fill(sheet, {0.0f, 0.0f, 0.0f, 1.0f});
+  for (size_t i = 0; i < tiles.size(); ++i) {
+    // Wraps the tile's pixels without a copy; paste only reads them.
+    const OIIO::ImageBuf tile(OIIO::ImageSpec(w, h, 4, OIIO::TypeDesc::UINT8), const_cast<uint8_t*>(tiles[i].rgba.data()));
+    OIIO::ImageBufAlgo::paste(sheet, static_cast<int>(i) % cols * w, static_cast<int>(i) / cols * h, 0, 0, tile);
+  }
+  Image8 out{w * cols, h * rows, std::vector<uint8_t>(static_cast<size_t>(w * cols) * static_cast<size_t>(h * rows) * 4)};
+  sheet.get_pixels(sheet.roi(), OIIO::TypeDesc::UINT8, out.rgba.data());
+  return out;
 }
 
 bool writeImage(const std::filesystem::path& path, const Image8& image, std::string& error) {

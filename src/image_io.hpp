@@ -20,6 +20,9 @@ struct ImageF {
   std::vector<float> rgba;  // rows top-down, linear
 };
 
+// Tiles of one size in rows of `columns`, on black (OpenImageIO's paste): the tour's contact sheet.
+Image8 tileImages(const std::vector<Image8>& tiles, int columns);
+
 Image8 readbackLDR(const RenderGraph& graph, TexId ldr);
 ImageF readbackHDR(const RenderGraph& graph, TexId hdr);
 

@@ -1,6 +1,6 @@
-// edelweiss: the one executable. `frame` renders frames and writes the last as an image; `tour`
-// flies the camera (until the museum tour exists: an orbit of the test room), in a window when
-// there is a display, or headless, writing a PNG per stop.
+// edelweiss: the one executable. `tour` flies the museum tour (assets/tour.txt) in a window when
+// there is a display, or headless into numbered PNGs and an MP4; `sheet` writes one labelled frame
+// per tour stop into a contact sheet; `frame` renders frames and writes the last as an image.
 #include <CLI/CLI.hpp>
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -9,6 +9,9 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
+
+#include <unistd.h>
 
 #include "gl/context.hpp"
 #include "gl/shader.hpp"
@@ -16,7 +19,9 @@
 #include "gltf_scene.hpp"
 #include "mesh_format.hpp"
 #include "renderer.hpp"
+#include "tour.hpp"
 #include "ui.hpp"
+#include "video.hpp"
 
 namespace {
 
@@ -32,6 +37,8 @@ struct Options {
   std::vector<float> eye, look;
   int frames = 0;
   double seconds = 0;
+  std::string tour = EDELWEISS_TOUR_FILE, stop;
+  int fps = 30, columns = 5;
 };
 
 // The shadow frustum the fit gave, and what one texel of the map covers on the floor below the light.
@@ -105,13 +112,6 @@ void pollEffectKeys(GLFWwindow* window, ew::Effects& effects) {
   }
 }
 
-// The test room's stand-in for the tour: a slow orbit around the centre at eye height 3.2 m.
-ew::Camera orbitCamera(const ew::Scene& scene, float angle) {
-  ew::Camera c = scene.camera;
-  c.position = {8.5f * std::cos(angle), 3.2f, 5.5f * std::sin(angle)};
-  return c;
-}
-
 // Stands a mesh in the middle of the test room in place of the plinth and sphere, and frames it.
 void placeModel(ew::Scene& scene, const std::string& path) {
   ew::MeshFile file;
@@ -126,18 +126,45 @@ void placeModel(ew::Scene& scene, const std::string& path) {
   scene.camera.position = b.center + glm::normalize(glm::vec3(0.9f, 0.35f, 1.0f)) * (b.radius * 2.1f);
 }
 
+// The stops the tour shows: all of them, or the one --stop names.
+std::vector<size_t> chosenStops(const ew::Tour& tour, const std::string& stop) {
+  std::vector<size_t> stops;
+  for (size_t i = 0; i < tour.stops.size(); ++i)
+    if (stop.empty() || tour.stops[i].name == stop) stops.push_back(i);
+  if (stops.empty()) {
+    std::string names;
+    for (const ew::TourStop& s : tour.stops) names += (names.empty() ? "" : ", ") + s.name;
+    throw std::runtime_error("the tour has no stop '" + stop + "' (" + names + ")");
+  }
+  return stops;
+}
+
+// The tour's camera at one moment.
+ew::Camera tourCamera(const ew::Scene& scene, const ew::TourPose& pose) {
+  ew::Camera c = scene.camera;
+  c.position = pose.eye;
+  c.target = pose.look;
+  return c;
+}
+
 int run(const std::string& command, const Options& o) {
   ew::Tonemap op;
   if (!ew::parseTonemap(o.tonemap, op))
     throw std::runtime_error("unknown tonemap operator '" + o.tonemap + "' (linear, reinhard, aces)");
-  std::string outError;
-  if (command == "frame" && !o.out.empty() && !ew::checkOutputPath(o.out, outError)) throw std::runtime_error(outError);
+  std::string error;
+  if (command != "tour" && !o.out.empty() && !ew::checkOutputPath(o.out, error)) throw std::runtime_error(error);
+  // The tour file is read before anything slow, so a bad one is reported at once.
+  ew::Tour tour;
+  if (command != "frame" && !ew::loadTour(o.tour, ew::kEffectNames, tour, error)) throw std::runtime_error(error);
+  const std::vector<size_t> stops = command == "frame" ? std::vector<size_t>{} : chosenStops(tour, o.stop);
+
   ew::gl::ContextOptions co;
-  co.headless = o.headless;
+  co.headless = o.headless || command == "sheet";
   co.debug = o.glDebug;
   co.width = o.width;
   co.height = o.height;
   auto context = ew::gl::Context::create(co);
+  if (!context->fallback().empty()) std::fprintf(stderr, "edelweiss: %s\n", context->fallback().c_str());
   const bool windowed = context->window() != nullptr;
   std::fprintf(stderr, "edelweiss: %s on %s\n", context->renderer().c_str(), context->platform().c_str());
 
@@ -146,6 +173,7 @@ int run(const std::string& command, const Options& o) {
   renderer.tonemap.settings.op = op;
   applyEffects(renderer.effects, o.disable, false);
   applyEffects(renderer.effects, o.enable, true);
+  ew::Effects userEffects = renderer.effects;  // what the tour's stops switch on top of
   double loadSeconds = 0;
   ew::Scene scene = loadScene(o.model.empty() ? o.scene : "test-room", o.assets, loadSeconds);
   if (!o.model.empty()) placeModel(scene, o.model);
@@ -155,13 +183,12 @@ int run(const std::string& command, const Options& o) {
   ew::UiInfo info{scene.name, "", 1.0f, context->renderer(), context->platform(), &renderer.graph.profiler(), {}};
 
   // An EXR gets the linear HDR frame (Lighting.HDR); anything else the displayed sRGB image.
-  const auto write = [&](ew::TexId ldr, const std::filesystem::path& path) {
-    std::string error;
+  const auto write = [&](ew::TexId ldr, const std::filesystem::path& path, bool quiet = false) {
     const bool ok = path.extension() == ".exr"
                         ? ew::writeImage(path, ew::readbackHDR(renderer.graph, renderer.graph.find("Lighting.HDR")), error)
                         : ew::writeImage(path, ew::readbackLDR(renderer.graph, ldr), error);
     if (!ok) throw std::runtime_error(error);
-    std::fprintf(stderr, "edelweiss: wrote %s\n", path.c_str());
+    if (!quiet) std::fprintf(stderr, "edelweiss: wrote %s\n", path.c_str());
   };
   // The overlay's lines: what the last frame drew, the textures, the switches (with their keys).
   const auto describe = [&] {
@@ -177,10 +204,20 @@ int run(const std::string& command, const Options& o) {
   };
   const auto frame = [&](const ew::Camera& camera, int w, int h, float dt, double seconds) {
     const auto overlay = [&] {
-      describe();
+      if (info.details || !info.lines.empty()) describe();
       return ui.build(info, w, h, dt);
     };
     return o.overlay ? renderer.render(scene, camera, w, h, overlay, seconds) : renderer.render(scene, camera, w, h, nullptr, seconds);
+  };
+  std::optional<ew::TourPath> tourPath;
+  if (!tour.stops.empty()) tourPath.emplace(tour);
+  const ew::TourPath& path = *tourPath;  // used only by the tour and the sheet
+  const auto tourFrame = [&](double t, int w, int h, float dt) {
+    const ew::TourPose pose = path.at(t);
+    renderer.effects = ew::withSwitches(userEffects, pose.switches);
+    info.label = pose.label;
+    info.labelAlpha = pose.labelAlpha;
+    return frame(tourCamera(scene, pose), w, h, dt, t);
   };
 
   if (command == "frame") {
@@ -196,38 +233,89 @@ int run(const std::string& command, const Options& o) {
     }
     renderer.graph.profiler().collect(true);
     if (!o.out.empty() && ldr.valid()) write(ldr, o.out);
-  } else if (!windowed) {  // headless tour: one PNG per stop around the orbit
-    const int stops = o.frames > 0 ? o.frames : 6;
+  } else if (command == "sheet") {  // one labelled frame per stop, where its effect shows (switched on)
+    info.details = false;
+    std::vector<ew::Image8> tiles;
+    for (size_t k : stops) {
+      tourFrame(path.showcase(k), o.width, o.height, 1.0f / 30.0f);
+      tiles.push_back(ew::readbackLDR(renderer.graph, renderer.graph.find(o.overlay ? "Overlay.LDR" : "Tonemap.LDR")));
+    }
+    const std::filesystem::path out = o.out.empty() ? "sheet.png" : o.out;
+    if (!ew::writeImage(out, ew::tileImages(tiles, o.columns), error)) throw std::runtime_error(error);
+    std::fprintf(stderr, "edelweiss: wrote %s (%zu stops)\n", out.c_str(), tiles.size());
+  } else if (!windowed) {  // headless tour: numbered PNGs at a fixed step, then an MP4
+    info.details = false;  // the per-pass times would cover a small frame; --stats prints them
     const std::filesystem::path dir = o.out.empty() ? "tour" : o.out;
-    std::filesystem::create_directories(dir);
-    for (int i = 0; i < stops; ++i) {
-      const float angle = glm::two_pi<float>() * static_cast<float>(i) / static_cast<float>(stops) + 0.6f;
-      info.label = "Every effect on";
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (!std::filesystem::is_directory(dir)) throw std::runtime_error(dir.string() + ": cannot create the directory");
+    for (const auto& entry : std::filesystem::directory_iterator(dir))  // a longer run's frames would join the video
+      if (entry.path().filename().string().starts_with("frame_") && entry.path().extension() == ".png") std::filesystem::remove(entry.path(), ec);
+    std::vector<double> times;
+    for (size_t k : stops) {
+      const double begin = o.stop.empty() ? 0.0 : path.dwellStart(k);
+      const double length = o.stop.empty() ? path.duration() : tour.stops[k].dwell;
+      for (int f = 0; f < static_cast<int>(std::ceil(length * o.fps - 1e-9)); ++f) times.push_back(begin + f / static_cast<double>(o.fps));
+    }
+    if (o.frames > 0 && static_cast<size_t>(o.frames) < times.size()) times.resize(static_cast<size_t>(o.frames));
+    const bool tty = isatty(fileno(stderr));
+    for (size_t f = 0; f < times.size(); ++f) {
+      const ew::TexId ldr = tourFrame(times[f], o.width, o.height, 1.0f / static_cast<float>(o.fps));
       char name[32];
-      std::snprintf(name, sizeof name, "tour_%03d.png", i);
-      write(frame(orbitCamera(scene, angle), o.width, o.height, 1.0f, 0.5 * i), dir / name);
+      std::snprintf(name, sizeof name, "frame_%05zu.png", f);
+      write(ldr, dir / name, true);
+      const ew::TourPose pose = path.at(times[f]);
+      if (tty || f + 1 == times.size() || f % 100 == 0)
+        std::fprintf(stderr, "%sedelweiss: frame %zu/%zu at %.2f s, %s '%s'%s", tty ? "\r" : "", f + 1, times.size(), times[f],
+                     pose.dwelling ? "at" : "flying to", tour.stops[static_cast<size_t>(pose.stop)].name.c_str(), tty ? "   " : "\n");
+    }
+    if (tty) std::fprintf(stderr, "\n");
+    std::fprintf(stderr, "edelweiss: wrote %zu frames to %s\n", times.size(), dir.c_str());
+    const std::filesystem::path mp4 = dir / (o.stop.empty() ? "tour.mp4" : o.stop + ".mp4");
+    if (const std::filesystem::path ffmpeg = ew::findFfmpeg(); ffmpeg.empty()) {
+      std::fprintf(stderr, "edelweiss: no ffmpeg on PATH (Debian package ffmpeg), so no %s\n", mp4.c_str());
+    } else {
+      if (!ew::encodeVideo(ffmpeg, dir / "frame_%05d.png", o.fps, mp4, error)) throw std::runtime_error(error);
+      std::fprintf(stderr, "edelweiss: wrote %s\n", mp4.c_str());
     }
     renderer.graph.profiler().collect(true);
-  } else {  // windowed tour: until the window closes (or --seconds pass)
+  } else {  // windowed tour, in real time and looping: Escape quits, Space pauses, arrows jump between stops
+    double t = o.stop.empty() ? 0.0 : path.dwellStart(stops[0]), shown = 0.0;
+    bool paused = false;
     const auto start = std::chrono::steady_clock::now();
     auto last = start;
+    bool down[4] = {};
+    const int keys[4] = {GLFW_KEY_ESCAPE, GLFW_KEY_SPACE, GLFW_KEY_LEFT, GLFW_KEY_RIGHT};
     while (!context->shouldClose()) {
       glfwPollEvents();
-      pollEffectKeys(context->window(), renderer.effects);
+      pollEffectKeys(context->window(), userEffects);
+      bool pressed[4];
+      for (int k = 0; k < 4; ++k) {
+        const bool now = glfwGetKey(context->window(), keys[k]) == GLFW_PRESS;
+        pressed[k] = now && !down[k];
+        down[k] = now;
+      }
+      if (pressed[0]) break;
+      if (pressed[1]) paused = !paused;
+      if (pressed[2] || pressed[3]) {  // to the start of this stop's dwell, the previous or the next
+        const ew::TourPose pose = path.at(t);
+        const size_t n = path.stops(), here = static_cast<size_t>(pose.stop);
+        const size_t to = pressed[3] ? (pose.dwelling ? here + 1 : here) % n : (here + n - 1) % n;
+        t = path.dwellStart(to);
+      }
       const auto now = std::chrono::steady_clock::now();
-      const double t = std::chrono::duration<double>(now - start).count();
       const float dt = std::chrono::duration<float>(now - last).count();
       last = now;
-      if (o.seconds > 0 && t > o.seconds) break;
+      shown += dt;
+      if (o.seconds > 0 && shown > o.seconds) break;
+      if (!paused) t = std::fmod(t + dt, path.duration());
       int w = 0, h = 0;
       context->framebufferSize(w, h);
       if (w <= 0 || h <= 0) {  // minimised: nothing to draw into
         glfwWaitEventsTimeout(0.1);
         continue;
       }
-      info.label = "Every effect on (keys 1-9 switch them)";
-      info.labelAlpha = static_cast<float>(std::min(t / 2.0, 1.0));  // fade in
-      const ew::TexId ldr = frame(orbitCamera(scene, 0.6f + 0.15f * static_cast<float>(t)), w, h, dt, t);
+      const ew::TexId ldr = tourFrame(t, w, h, dt);
       renderer.present(ldr, w, h);
       context->swapBuffers();
     }
@@ -280,14 +368,26 @@ int main(int argc, char** argv) {
   auto* frame = app.add_subcommand("frame", "Render frames; write the last one");
   frame->add_option("--out", o.out, "Image to write: .exr gets the linear HDR frame, other types the sRGB one");
   frame->add_option("--frames", o.frames, "How many frames to render (default 1)")->check(CLI::Range(1, 100000));
-  auto* tour = app.add_subcommand("tour", "Fly the tour (now: an orbit of the test room)");
-  tour->add_option("--out", o.out, "Headless: directory for the PNGs (default ./tour)");
-  tour->add_option("--frames", o.frames, "Headless: how many stops to write (default 6)")->check(CLI::Range(1, 10000));
+  auto* tour = app.add_subcommand("tour", "Fly the museum tour: in a window, or headless into PNGs and an MP4");
+  tour->add_option("--out", o.out, "Headless: directory for the frames and the video (default ./tour)");
+  tour->add_option("--fps", o.fps, "Headless: frames per second of tour time (default 30)")->check(CLI::Range(1, 240));
+  tour->add_option("--frames", o.frames, "Headless: stop after this many frames")->check(CLI::Range(1, 1000000));
   tour->add_option("--seconds", o.seconds, "Windowed: close after this many seconds");
+  auto* sheet = app.add_subcommand("sheet", "Write a contact sheet: one labelled frame per tour stop");
+  sheet->add_option("--out", o.out, "The image to write (default sheet.png)");
+  sheet->add_option("--columns", o.columns, "Frames per row (default 5)")->check(CLI::Range(1, 100));
+  for (CLI::App* c : {tour, sheet}) {
+    c->add_option("--tour", o.tour, "The tour file (default: the source tree's assets/tour.txt)");
+    c->add_option("--stop", o.stop, "Only this stop (its dwell)");
+  }
   app.require_subcommand(0, 1);
   CLI11_PARSE(app, argc, argv);
   o.overlay = !noOverlay;
-  const std::string command = app.got_subcommand(frame) ? "frame" : "tour";
+  const std::string command = app.got_subcommand(frame) ? "frame" : app.got_subcommand(sheet) ? "sheet" : "tour";
+  if (command == "sheet" && app.count("--width") == 0 && app.count("--height") == 0) {  // tiles, not frames
+    o.width = 384;
+    o.height = 216;
+  }
   try {
     return run(command, o);
   } catch (const std::exception& e) {

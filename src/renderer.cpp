@@ -22,6 +22,11 @@ bool effectEnabled(const Effects& e, std::string_view name) {
   return f && *f;
 }
 
+Effects withSwitches(Effects base, std::span<const std::pair<std::string, bool>> switches) {
+  for (const auto& [name, on] : switches) setEffect(base, name, on);
+  return base;
+}
+
 bool setEffect(Effects& e, std::string_view name, bool on) {
   if (name == "parallax") {
     e.parallax = on ? (e.parallax == ParallaxMode::Off ? ParallaxMode::Occlusion : e.parallax) : ParallaxMode::Off;

@@ -3,8 +3,10 @@
 // before each frame, so a switch is one field here, whatever pass it reaches.
 #pragma once
 #include <functional>
+#include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "bloom.hpp"
 #include "gbuffer.hpp"
@@ -35,6 +37,8 @@ inline constexpr const char* kEffectNames[] = {"normal-map", "specular-map", "pa
 bool effectEnabled(const Effects& e, std::string_view name);
 // Returns false for an unknown name.
 bool setEffect(Effects& e, std::string_view name, bool on);
+// `base` with the named switches applied in order (a tour stop's); unknown names change nothing.
+Effects withSwitches(Effects base, std::span<const std::pair<std::string, bool>> switches);
 // "normal-map on, specular-map off, ..." for the overlay and --stats.
 std::string describeEffects(const Effects& e);
 

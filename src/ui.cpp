@@ -63,13 +63,18 @@ void Ui::layout(const UiInfo& info, int width, int height, float dt) {
   const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
                                  ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
                                  ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoMove;
-  ImGui::SetNextWindowPos(ImVec2(10, 10));
-  ImGui::SetNextWindowBgAlpha(0.55f);
-  if (ImGui::Begin("Stats", nullptr, fixed)) {
-    ImGui::Text("Edelweiss - %s", info.title.c_str());
-    ImGui::TextDisabled("%s, %s", info.renderer.c_str(), info.platform.c_str());
-    ImGui::TextDisabled("%d x %d", width, height);
-    if (info.profiler && !info.profiler->passes().empty() &&
+  const bool stats = info.details || !info.lines.empty();
+  if (stats) {
+    ImGui::SetNextWindowPos(ImVec2(10, 10));
+    ImGui::SetNextWindowBgAlpha(0.55f);
+  }
+  if (stats && ImGui::Begin("Stats", nullptr, fixed)) {
+    if (info.details) {
+      ImGui::Text("Edelweiss - %s", info.title.c_str());
+      ImGui::TextDisabled("%s, %s", info.renderer.c_str(), info.platform.c_str());
+      ImGui::TextDisabled("%d x %d", width, height);
+    }
+    if (info.details && info.profiler && !info.profiler->passes().empty() &&
         ImGui::BeginTable("passes", 2, ImGuiTableFlags_SizingFixedFit)) {
       double total = 0;
       const auto row = [](const char* name, double ms) {
@@ -90,10 +95,10 @@ void Ui::layout(const UiInfo& info, int width, int height, float dt) {
     }
     for (const std::string& line : info.lines) ImGui::TextUnformatted(line.c_str());
   }
-  ImGui::End();
+  if (stats) ImGui::End();  // whatever Begin returned
 
   if (!info.label.empty() && info.labelAlpha > 0.0f) {
-    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f, io.DisplaySize.y - 40.0f), 0, ImVec2(0.5f, 1.0f));
+    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f, io.DisplaySize.y * 0.95f), 0, ImVec2(0.5f, 1.0f));
     ImGui::SetNextWindowBgAlpha(0.45f * info.labelAlpha);
     ImGui::PushStyleVar(ImGuiStyleVar_Alpha, info.labelAlpha);
     if (ImGui::Begin("Label", nullptr, fixed)) {

@@ -19,6 +19,7 @@ struct UiInfo {
   std::string renderer, platform;
   const gl::Profiler* profiler = nullptr;
   std::vector<std::string> lines;  // below the times: counts, memory, the effect switches
+  bool details = true;  // the title, renderer and times; without them only `lines` (none: no box)
 };
 
 class Ui {

@@ -9,8 +9,10 @@ add_executable(unit_tests
   unit/test_animation.cpp
   unit/test_gltf_scene.cpp
   unit/test_culling.cpp
+  unit/test_tour.cpp
 )
 target_link_libraries(unit_tests PRIVATE edelweiss_core GTest::gtest_main)
+target_compile_definitions(unit_tests PRIVATE EDELWEISS_TOUR_FILE="${CMAKE_SOURCE_DIR}/assets/tour.txt")
 if(EDELWEISS_BAKE_ASSETS)
   target_compile_definitions(unit_tests PRIVATE EDELWEISS_ASSET_DIR="${CMAKE_BINARY_DIR}/assets")
   add_dependencies(unit_tests assets)
@@ -57,6 +59,12 @@ add_executable(gl_tests
 target_compile_definitions(gl_tests PRIVATE
   EDELWEISS_TEST_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders"
   EDELWEISS_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+if(EDELWEISS_BAKE_ASSETS)  # the museum's tour, frame by frame against its goldens
+  target_sources(gl_tests PRIVATE gl/test_tour_goldens.cpp)
+  target_compile_definitions(gl_tests PRIVATE EDELWEISS_ASSET_DIR="${CMAKE_BINARY_DIR}/assets"
+                                              EDELWEISS_TOUR_FILE="${CMAKE_SOURCE_DIR}/assets/tour.txt")
+  add_dependencies(gl_tests assets)
+endif()
 target_include_directories(gl_tests PRIVATE gl)
 target_link_libraries(gl_tests PRIVATE edelweiss_bake_lib GTest::gtest_main)  # the baker's compressors make test DDS
 gtest_discover_tests(gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "EGL_PLATFORM=surfaceless")
@@ -102,6 +110,20 @@ cli_fails(names_a_bad_scene "--scene nowhere: not a scene name \\(museum, test-r
           ARGS --headless --width 32 --height 18 --scene nowhere frame)
 cli_fails(names_an_unknown_effect "unknown effect 'glow' \\(normal-map, specular-map, parallax, pom, aniso, culling, animation, bloom, shadows\\)"
           ARGS --headless --width 32 --height 18 --disable glow frame)
+# The tour: headless frames (and a video), one stop, and a DISPLAY that does not answer.
+function(cli_tour name frames)
+  cmake_parse_arguments(F "" "ENV;EXPECT" "ARGS" ${ARGN})
+  add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:edelweiss> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_${name}
+           -DFRAMES=${frames} "-DARGS=${F_ARGS}" "-DENV=${F_ENV}" "-DEXPECT=${F_EXPECT}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_tour.cmake)
+endfunction()
+cli_tour(tour_writes_frames_and_a_video 4)
+cli_tour(tour_renders_one_stop 3 ARGS --stop bloom --fps 10)
+cli_tour(tour_goes_on_headless_without_a_display 2 ENV DISPLAY=:4711
+         EXPECT "no display answers at DISPLAY=:4711 \\(glfwInit failed\\); going on headless")
+cli_fails(names_a_bad_tour_line "bad_tour.txt:5:11: 'look' needs 3 numbers, found 2 values"
+          ARGS --headless tour --tour ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_tour.txt)
+cli_fails(names_an_unknown_stop "the tour has no stop 'lobby' \\(instancing, culling, bloom,"
+          ARGS --headless tour --stop lobby)
 find_program(XVFB_RUN xvfb-run)
 if(XVFB_RUN)
   add_test(NAME cli.window_matches_headless

@@ -87,8 +87,8 @@ void Context::createEgl(bool preferDevice, bool debug) {
   platform_ += " (EGL " + std::to_string(major) + "." + std::to_string(minor) + ")";
 }
 
-void Context::createWindow(const ContextOptions& o) {
-  if (!glfwInit()) throw ContextError("GLFW: glfwInit failed (is DISPLAY right?)");
+bool Context::createWindow(const ContextOptions& o) {
+  if (!glfwInit()) return false;
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
@@ -103,14 +103,17 @@ void Context::createWindow(const ContextOptions& o) {
   glfwMakeContextCurrent(window_);
   glfwSwapInterval(1);
   platform_ = "GLFW window";
+  return true;
 }
 
 std::unique_ptr<Context> Context::create(const ContextOptions& o) {
   std::unique_ptr<Context> c(new Context());
-  if (o.headless || !displayAvailable())
-    c->createEgl(true, o.debug);
-  else
-    c->createWindow(o);
+  if (!o.headless && displayAvailable() && !c->createWindow(o)) {
+    const char* x = std::getenv("DISPLAY");
+    const std::string where = x && *x ? std::string("DISPLAY=") + x : std::string("WAYLAND_DISPLAY=") + std::getenv("WAYLAND_DISPLAY");
+    c->fallback_ = "no display answers at " + where + " (glfwInit failed); going on headless";
+  }
+  if (!c->window_) c->createEgl(true, o.debug);
   if (const int v = epoxy_gl_version(); v < 45)
     throw ContextError("OpenGL 4.5 is required, the driver gives " + std::to_string(v / 10) + "." + std::to_string(v % 10));
   if (o.debug) installDebugCallback();

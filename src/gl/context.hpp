@@ -36,6 +36,8 @@ public:
   std::string renderer() const;  // GL_RENDERER
   bool debug() const;             // GL_CONTEXT_FLAG_DEBUG_BIT is set
   bool softwareRenderer() const;  // llvmpipe, softpipe and their kin: timer queries lie there
+  // Why a window was asked for and not made (a DISPLAY that does not answer); empty otherwise.
+  const std::string& fallback() const { return fallback_; }
 
   void framebufferSize(int& width, int& height) const;
   void swapBuffers();
@@ -44,9 +46,10 @@ public:
 private:
   Context() = default;
   void createEgl(bool preferDevice, bool debug);
-  void createWindow(const ContextOptions& options);
+  bool createWindow(const ContextOptions& options);  // false when GLFW cannot reach the display
 
   GLFWwindow* window_ = nullptr;
+  std::string fallback_;
   void* eglDisplay_ = nullptr;
   void* eglContext_ = nullptr;
   std::string platform_;

@@ -76,9 +76,11 @@ inline void expectMatchesGolden(const Image8& img, const std::string& name) {
   const bool pixelsOk = d.offPixels * 1000.0 <= kMaxOffPixels * img.width * img.height;
   const bool blocksOk = d.worstBlock <= kBlockMeanLevels;
   if (!pixelsOk || !blocksOk) {
-    const std::filesystem::path out = std::filesystem::absolute(name + ".diff.png");
+    std::string flat = name;  // "tour/bloom" -> tour_bloom.diff.png in the working directory
+    std::replace(flat.begin(), flat.end(), '/', '_');
+    const std::filesystem::path out = std::filesystem::absolute(flat + ".diff.png");
     writeImage(out, Image8{img.width, img.height, d.diff}, error);
-    writeImage(std::filesystem::absolute(name + ".actual.png"), img, error);
+    writeImage(std::filesystem::absolute(flat + ".actual.png"), img, error);
     ADD_FAILURE() << name << " differs from " << golden << ": " << d.offPixels << " pixels more than " << kPixelLevels
                   << " levels off (largest " << d.largest << "), worst 8x8 block " << d.worstBlock << " levels at "
                   << d.worstAt.x << "," << d.worstAt.y << " (top-down); difference image " << out;
