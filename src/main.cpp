@@ -202,9 +202,10 @@ int run(const std::string& command, const Options& o) {
               (i + 1 < std::size(ew::kEffectNames) ? "  " : "");
     if (windowed) info.lines.push_back(keys);
   };
+  bool countsShown = true;  // the sheet shows only the labels
   const auto frame = [&](const ew::Camera& camera, int w, int h, float dt, double seconds) {
     const auto overlay = [&] {
-      if (info.details || !info.lines.empty()) describe();
+      if (countsShown) describe();
       return ui.build(info, w, h, dt);
     };
     return o.overlay ? renderer.render(scene, camera, w, h, overlay, seconds) : renderer.render(scene, camera, w, h, nullptr, seconds);
@@ -235,6 +236,7 @@ int run(const std::string& command, const Options& o) {
     if (!o.out.empty() && ldr.valid()) write(ldr, o.out);
   } else if (command == "sheet") {  // one labelled frame per stop, where its effect shows (switched on)
     info.details = false;
+    countsShown = false;
     std::vector<ew::Image8> tiles;
     for (size_t k : stops) {
       tourFrame(path.showcase(k), o.width, o.height, 1.0f / 30.0f);
@@ -251,12 +253,11 @@ int run(const std::string& command, const Options& o) {
     if (!std::filesystem::is_directory(dir)) throw std::runtime_error(dir.string() + ": cannot create the directory");
     for (const auto& entry : std::filesystem::directory_iterator(dir))  // a longer run's frames would join the video
       if (entry.path().filename().string().starts_with("frame_") && entry.path().extension() == ".png") std::filesystem::remove(entry.path(), ec);
+    // The whole loop, or the dwell of the one stop --stop names.
+    const double begin = o.stop.empty() ? 0.0 : path.dwellStart(stops[0]);
+    const double length = o.stop.empty() ? path.duration() : tour.stops[stops[0]].dwell;
     std::vector<double> times;
-    for (size_t k : stops) {
-      const double begin = o.stop.empty() ? 0.0 : path.dwellStart(k);
-      const double length = o.stop.empty() ? path.duration() : tour.stops[k].dwell;
-      for (int f = 0; f < static_cast<int>(std::ceil(length * o.fps - 1e-9)); ++f) times.push_back(begin + f / static_cast<double>(o.fps));
-    }
+    for (int f = 0; f < static_cast<int>(std::ceil(length * o.fps - 1e-9)); ++f) times.push_back(begin + f / static_cast<double>(o.fps));
     if (o.frames > 0 && static_cast<size_t>(o.frames) < times.size()) times.resize(static_cast<size_t>(o.frames));
     const bool tty = isatty(fileno(stderr));
     for (size_t f = 0; f < times.size(); ++f) {

@@ -102,7 +102,9 @@ void Ui::layout(const UiInfo& info, int width, int height, float dt) {
     ImGui::SetNextWindowBgAlpha(0.45f * info.labelAlpha);
     ImGui::PushStyleVar(ImGuiStyleVar_Alpha, info.labelAlpha);
     if (ImGui::Begin("Label", nullptr, fixed)) {
-      ImGui::SetWindowFontScale(1.6f);
+      // 1.6 times the text size, less where the label would not fit in 90% of a small frame.
+      const float width = ImGui::CalcTextSize(info.label.c_str()).x + 2.0f * ImGui::GetStyle().WindowPadding.x;
+      ImGui::SetWindowFontScale(std::min(1.6f, 0.9f * io.DisplaySize.x / std::max(width, 1.0f)));
       ImGui::TextUnformatted(info.label.c_str());
     }
     ImGui::End();

@@ -99,6 +99,7 @@ TEST_F(Materials, NormalMapIsResolvedThroughTheTangentFrame) {
   const glm::u8vec4 texel(glm::round((ts * 0.5f + 0.5f) * 255.0f), 255);
   const GpuTexture rgbMap(constantImage(texel), "Test.NormalRGB");
   const GpuTexture nmMap(constantDxt5(200, 20), "Test.NormalDXT5NM");  // x = 200/255, y = 20/63
+  const GpuTexture overMap(constantDxt5(255, 4), "Test.NormalDXT5NMOver");  // x = 1, y ~ -0.87: past the unit circle
   const glm::vec3 T(1, 0, 0), B(0, 0, -1), N(0, 1, 0);
   struct Case {
     const GpuTexture* map;
@@ -108,13 +109,15 @@ TEST_F(Materials, NormalMapIsResolvedThroughTheTangentFrame) {
   };
   const float g8 = (20 << 2 | 20 >> 4) / 255.0f;  // 6-bit green widened to 8 bits, as DXT decoders do
   for (const Case& c : {Case{&rgbMap, false, glm::vec4(texel) / 255.0f, 1.0f}, Case{&rgbMap, false, glm::vec4(texel) / 255.0f, -1.0f},
-                        Case{&nmMap, true, glm::vec4(0, g8, 0, 200 / 255.0f), 1.0f}}) {
+                        Case{&nmMap, true, glm::vec4(0, g8, 0, 200 / 255.0f), 1.0f},
+                        Case{&overMap, true, glm::vec4(0, (4 << 2 | 4 >> 4) / 255.0f, 0, 1.0f), 1.0f}}) {
     Material m;
     m.normalMap = c.map;
     m.normalIsDxt5nm = c.dxt5nm;
     m.normalScale = 0.8f;
     render(floorQuad(c.handedness), glm::mat4(1.0f), m, {0, 0, 0}, {0.3f, 1.0f, 0.2f}, 2.0f);
     const glm::vec3 n = decodeNormalMap(c.stored, c.dxt5nm, 0.8f);
+    ASSERT_TRUE(std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z));
     const glm::vec3 expected = glm::normalize(T * n.x + c.handedness * B * n.y + N * n.z);
     ASSERT_GT(glm::length(n - glm::vec3(0, 0, 1)), 0.2f) << "the map should tilt the normal well away from N";
     for (int c2 = 0; c2 < 3; ++c2) EXPECT_NEAR(at(normal, W / 2, H / 2)[c2], expected[c2], 2e-3f) << "dxt5nm " << c.dxt5nm << " w " << c.handedness;
