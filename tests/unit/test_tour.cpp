@@ -182,6 +182,8 @@ TEST(TourPath, MapsTimeToDwellsAndFlights) {
   EXPECT_EQ(p.label, "Second: on");
   EXPECT_EQ(p.switches[1], std::make_pair(std::string("shadows"), true));
   EXPECT_FLOAT_EQ(path.at(6.5).labelAlpha, 0.0f);  // each half fades on its own
+  EXPECT_EQ(path.at(6.45).label, "Second: off");   // the switch at exactly half the dwell
+  EXPECT_EQ(path.at(6.55).label, "Second: on");
   // The turn: from look at the dwell's start to turn at its end.
   EXPECT_EQ(path.at(4.5).look, t.stops[1].look);
   EXPECT_NEAR(glm::length(path.at(8.5 - 1e-9).look - *t.stops[1].turn), 0.0f, 1e-4f);
@@ -205,6 +207,29 @@ TEST(TourPath, PassesThroughItsViaPoints) {
   float nearest = 1e9f;
   for (double s = 2.0; s < 4.5; s += 1e-3) nearest = std::min(nearest, glm::length(path.at(s).eye - t.stops[1].via[0]));
   EXPECT_LT(nearest, 0.01f);
+}
+
+// The spline is the centripetal Catmull-Rom: against its Hermite form (knot intervals
+// |P(i+1) - P(i)|^0.5, the tangents from three chords), written independently of the pyramid.
+TEST(TourPath, SplineIsCentripetalCatmullRom) {
+  Tour t;
+  const glm::vec3 eyes[] = {{0, 1, 0}, {0.3f, 1, 0.2f}, {5, 2, 1}, {6, 1.5f, -3}};  // unevenly spaced
+  for (int i = 0; i < 4; ++i) t.stops.push_back({"s" + std::to_string(i), "S", eyes[i], {0, 0, 9}, {}, {}, 1, 1, {}, {}});
+  const TourPath path(t);
+  const auto hermite = [&](int k, double u) {
+    const auto p = [&](int i) { return glm::dvec3(eyes[(i + 4) % 4]); };
+    const glm::dvec3 p0 = p(k - 1), p1 = p(k), p2 = p(k + 1), p3 = p(k + 2);
+    const double d0 = std::sqrt(glm::length(p1 - p0)), d1 = std::sqrt(glm::length(p2 - p1)), d2 = std::sqrt(glm::length(p3 - p2));
+    const glm::dvec3 m1 = ((p1 - p0) / d0 - (p2 - p0) / (d0 + d1) + (p2 - p1) / d1) * d1;
+    const glm::dvec3 m2 = ((p2 - p1) / d1 - (p3 - p1) / (d1 + d2) + (p3 - p2) / d2) * d1;
+    const double u2 = u * u, u3 = u2 * u;
+    return (2 * u3 - 3 * u2 + 1) * p1 + (u3 - 2 * u2 + u) * m1 + (-2 * u3 + 3 * u2) * p2 + (u3 - u2) * m2;
+  };
+  for (int k = 0; k < 4; ++k)
+    for (double u : {0.1, 0.37, 0.5, 0.9}) {
+      const glm::dvec3 expected = hermite(k, u);
+      EXPECT_NEAR(glm::length(glm::dvec3(path.spline(k + u)) - expected), 0.0, 1e-5) << "segment " << k << " at " << u;
+    }
 }
 
 // Position and view direction step by little over a small time step everywhere: no jump, no flip.
