@@ -49,7 +49,8 @@ inline constexpr float kAtLimit = 0.99f;
 
 BakedMaps bakeMaps(const MeshData& low, const DetailSource& detail, int size, float reach, int threads);
 
-// Unit normal from the detailed surface and the reduced mesh's frame at the same point.
+// Unit normal from the detailed surface and the reduced mesh's frame at the same point, in the
+// frame the geometry pass decodes it with (shaders/gbuffer/gbuffer.frag).
 glm::vec3 toTangentSpace(glm::vec3 n, glm::vec3 normal, glm::vec4 tangent);
 
 }  // namespace ew::bake

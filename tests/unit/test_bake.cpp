@@ -213,6 +213,30 @@ TEST(NormalBake, DecodedMapMatchesTheSculptedSurface) {
   EXPECT_EQ(b.maps.missed, 0u);
 }
 
+// The geometry pass decodes a texel n as normalize(T n.x + B n.y + N n.z): T the interpolated
+// tangent made orthogonal to N, B = sign(w) cross(N, T) (shaders/gbuffer/gbuffer.frag). The bake
+// must encode in that frame whatever interpolation did to the tangent's length and to w, which
+// passes through 0 inside a triangle whose corners differ in handedness.
+TEST(NormalBake, EncodesInTheFrameTheGeometryPassDecodes) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  int checked = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const glm::vec3 normal(u(rng), u(rng), u(rng)), t(u(rng), u(rng), u(rng)), d(u(rng), u(rng), u(rng));
+    const float w = u(rng);
+    if (glm::length(normal) < 0.1f || glm::length(d) < 0.1f || glm::length(glm::cross(glm::normalize(normal), t)) < 0.1f) continue;
+    const glm::vec3 n = glm::normalize(d);
+    const glm::vec3 ts = toTangentSpace(n, normal, glm::vec4(t, w));
+    const glm::vec3 N = glm::normalize(normal);
+    const glm::vec3 T = glm::normalize(t - N * glm::dot(N, t));
+    const glm::vec3 B = (w < 0.0f ? -1.0f : 1.0f) * glm::cross(N, T);
+    EXPECT_NEAR(glm::length(ts), 1.0f, 1e-5f);
+    EXPECT_NEAR(glm::distance(glm::normalize(T * ts.x + B * ts.y + N * ts.z), n), 0.0f, 1e-5f) << "w " << w;
+    ++checked;
+  }
+  EXPECT_GT(checked, 1500);
+}
+
 // Nearest rank: the smallest value with at least that share of the sample at or below it.
 TEST(Spread, NearestRankPercentiles) {
   std::vector<float> v;
