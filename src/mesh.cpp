@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -47,6 +48,16 @@ void computeTangents(MeshData& mesh) {
     const float w = glm::dot(glm::cross(nrm, t), bitan[v]) < 0.0f ? -1.0f : 1.0f;
     vx.tangent = glm::vec4(t, w);
   }
+}
+
+TangentFrame tangentFrame(glm::vec3 normal, glm::vec4 tangent) {
+  const glm::vec3 t = glm::vec3(tangent) - normal * glm::dot(normal, glm::vec3(tangent));
+  const glm::vec3 helper = std::abs(normal.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+  TangentFrame f;
+  f.n = normal;
+  f.t = glm::dot(t, t) > 1e-20f ? glm::normalize(t) : glm::normalize(glm::cross(helper, normal));
+  f.b = (tangent.w < 0.0f ? -1.0f : 1.0f) * glm::cross(normal, f.t);
+  return f;
 }
 
 Aabb computeAabb(const std::vector<Vertex>& vertices) {

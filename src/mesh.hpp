@@ -1,6 +1,7 @@
 // Mesh data on the CPU (vertices with tangents, indices, bounding sphere), the shapes of the test
 // scene, and the GPU copy a pass draws. computeTangents is the one tangent function: the asset
-// baker and the renderer both use it.
+// baker and the renderer both use it. tangentFrame is the geometry pass's frame in C++, the one the
+// bake encodes and checks its normal maps in.
 #pragma once
 #include <glm/glm.hpp>
 
@@ -32,6 +33,15 @@ struct MeshData {
 // orthogonal to the normal, handedness in w. Vertices without a usable uv gradient get any
 // unit vector orthogonal to the normal.
 void computeTangents(MeshData& mesh);
+// The geometry pass's tangent frame (shaders/gbuffer/gbuffer.frag) at a point, for the CPU code
+// that must read or write normal maps exactly as the shader does. `normal` must be unit (the
+// shader's surfaceNormal comes first). t is the interpolated tangent made orthogonal to n, or,
+// where it has no such part, normalize(cross(|n.y| < 0.9 ? +y : +x, n)); b = sign(w) * cross(n, t),
+// so the frame stays orthonormal whatever interpolation did to the length of xyz and to w.
+struct TangentFrame {
+  glm::vec3 t, b, n;
+};
+TangentFrame tangentFrame(glm::vec3 normal, glm::vec4 tangent);
 BoundingSphere computeBoundingSphere(const std::vector<Vertex>& vertices);
 Aabb computeAabb(const std::vector<Vertex>& vertices);
 // A sphere holding a mesh (its own sphere and box given) placed by `model`: the smaller of the

@@ -37,7 +37,8 @@ glm::vec3 faceNormal(const MeshData& m, uint32_t t, float* area = nullptr) {
   return l > 0.0f ? n / l : glm::vec3(0, 0, 1);
 }
 
-// Projection axes for a chart: its area-weighted mean normal, with u along the longest extent.
+// Projection axes for a chart: its area-weighted mean normal, with u along the principal axis
+// of the projected points.
 void project(const MeshData& m, Chart& c) {
   glm::vec3 n(0.0f);
   for (uint32_t t : c.triangles) {
@@ -140,9 +141,9 @@ void eject(const MeshData& m, Chart& c, const std::vector<uint32_t>& out, std::v
   }
 }
 
-// Skyline packing (largest first): each chart goes where its bottom edge can sit lowest on
-// the outline of what is packed, upright or turned; returns the height used (or more than
-// `size` when a chart is wider than the square).
+// Skyline packing (in `order`, longest first): each chart rests on the outline of what is
+// packed, upright or turned, wherever its top edge ends lowest; returns the height used (or more
+// than `size` when a chart does not fit across the square).
 float pack(std::vector<Chart>& charts, const std::vector<size_t>& order, float scale, int size, int gutter) {
   std::vector<int> sky(static_cast<size_t>(size), 0);
   std::vector<int> window;  // indices of a monotone queue, for the sliding maximum

@@ -1,9 +1,13 @@
 // A UV atlas for a reduced mesh, so each statue gets its own normal, albedo and specular maps.
-// Charts grow over neighbouring triangles while their normals stay within a cone of the chart's
-// mean normal, and are projected onto the plane of that normal; a chart whose projection folds
-// over itself (found by rasterising it) is split in two until none does. Charts are then packed
-// into the square by shelves, with gutters between them so mip levels do not bleed, at one
-// texel density for the whole mesh. Seams duplicate vertices; nothing else changes.
+// Charts grow over neighbouring triangles while their smooth normals stay within 45 degrees of
+// the chart's mean normal, and are projected onto the plane of their area-weighted mean normal,
+// u along the principal axis of their points. A triangle the projection turns over leaves its
+// chart for a chart of its own; so does one that covers a texel centre another triangle of its
+// chart covers where the chart was packed (a fold or an overlap), and the charts are packed
+// again until none does. Packing is a skyline, longest chart first, each upright or a quarter
+// turn round, wherever its top ends lowest, with gutters between charts so mip levels do not
+// bleed, at one texel density for the whole mesh (the largest that fits, found by bisection).
+// Seams duplicate vertices and the tangents are recomputed for the new uv; nothing else changes.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -16,7 +20,7 @@ namespace ew::bake {
 struct Atlas {
   MeshData mesh;      // uv in [0, 1]; vertices split along chart seams
   std::vector<int> chartOfTriangle;
-  int charts = 0, grownCharts = 0;  // after and before splitting folded charts
+  int charts = 0, grownCharts = 0;  // after and before taking out the triangles that turn over or fold
   float texelsPerMetre = 0.0f;
 };
 

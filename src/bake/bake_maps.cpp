@@ -12,12 +12,8 @@
 namespace ew::bake {
 
 glm::vec3 toTangentSpace(glm::vec3 n, glm::vec3 normal, glm::vec4 tangent) {
-  const glm::vec3 N = glm::normalize(normal);
-  const glm::vec3 T = glm::normalize(glm::vec3(tangent) - N * glm::dot(N, glm::vec3(tangent)));
-  // The sign alone, as the geometry pass takes it: inside a triangle whose corners differ in
-  // handedness the interpolated w passes through 0, and B scaled by it skewed the frame there.
-  const glm::vec3 B = (tangent.w < 0.0f ? -1.0f : 1.0f) * glm::cross(N, T);
-  return glm::normalize(glm::vec3(glm::dot(n, T), glm::dot(n, B), glm::dot(n, N)));
+  const TangentFrame f = tangentFrame(glm::normalize(normal), tangent);
+  return glm::normalize(glm::vec3(glm::dot(n, f.t), glm::dot(n, f.b), glm::dot(n, f.n)));
 }
 
 namespace {

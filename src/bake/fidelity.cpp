@@ -102,10 +102,9 @@ Fidelity measureFidelity(const MeshData& detailed, const MeshData& reduced, cons
             nLow = interpolated(reduced, l);
             const glm::vec4 t4 = v[t[0]].tangent * w.x + v[t[1]].tangent * w.y + v[t[2]].tangent * w.z;
             const glm::vec2 uv = v[t[0]].uv * w.x + v[t[1]].uv * w.y + v[t[2]].uv * w.z;
-            const glm::vec3 T = glm::normalize(glm::vec3(t4) - nLow * glm::dot(nLow, glm::vec3(t4)));
-            const glm::vec3 B = (t4.w < 0 ? -1.0f : 1.0f) * glm::cross(nLow, T);
+            const TangentFrame frame = tangentFrame(nLow, t4);
             const glm::vec3 ts = sample(uv);
-            nMap = glm::normalize(T * ts.x + B * ts.y + nLow * ts.z);
+            nMap = glm::normalize(frame.t * ts.x + frame.b * ts.y + frame.n * ts.z);
             put(1, x, y, nMap);
             put(2, x, y, nLow);
           }

@@ -3,9 +3,12 @@
 // sculpts (or reads the PLY of) the detailed mesh, reduces it, lays out its atlas, bakes the
 // normal, albedo and specular maps from the detailed surface, poses the keyframes its
 // "animation" section describes (src/bake/poses.hpp), and writes NAME.ewmesh,
-// NAME_normal.dds, NAME_albedo.dds, NAME_specular.dds and NAME.bake.json (the figures);
+// NAME_normal.dds, NAME_albedo.dds, NAME_specular.dds, NAME.bake.json (the figures) and
+// NAME_fidelity.png (the fidelity views, src/bake/fidelity.hpp);
+//   edelweiss-bake material assets/materials/floor.json --out DIR
+// makes a room material's albedo, normal, height and specular maps (src/bake/materials.hpp);
 //   edelweiss-bake scene assets/scene.json --models DIR --out DIR/museum.gltf
-// writes the glTF scene that places them.
+// writes the glTF scene that places them, with its two .bin files beside it.
 #include <CLI/CLI.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>

@@ -22,7 +22,10 @@ DdsImage compressHeight(const std::vector<float>& values, int size, int threads)
 
 // Decodes one mip level back to RGBA8 (for tests and the fidelity figures).
 std::vector<uint8_t> decompressLevel(const DdsImage& image, int level);
-// The tangent-space normal a DXT5_NM texel holds, as the shader rebuilds it.
+// The tangent-space normal a DXT5_NM texel holds: x from alpha, y from green and
+// z = sqrt(max(1 - x^2 - y^2, 0)), as decodeNormalMap in shaders/common/normal_map.glsl rebuilds
+// it (which then scales x and y by the material's normal scale and renormalises: at scale 1 that
+// changes only a texel whose x and y overshoot the unit circle).
 glm::vec3 decodeNormal(const uint8_t* rgba);
 
 }  // namespace ew::bake

@@ -197,9 +197,8 @@ TEST(NormalBake, DecodedMapMatchesTheSculptedSurface) {
     for (int i = 0; i < 200; ++i) p -= N * evaluate(b.sculpt, p).distance;
     const glm::vec3 truth = glm::normalize(gradient(b.sculpt, p, nullptr, 1e-4f));
     const glm::vec3 ts = decodeNormal(&texels[(static_cast<size_t>(px.y) * static_cast<size_t>(size) + static_cast<size_t>(px.x)) * 4]);
-    const glm::vec3 T = glm::normalize(glm::vec3(T4) - N * glm::dot(N, glm::vec3(T4)));
-    const glm::vec3 B = (T4.w < 0 ? -1.0f : 1.0f) * glm::cross(N, T);
-    const glm::vec3 mapped = glm::normalize(T * ts.x + B * ts.y + N * ts.z);
+    const TangentFrame f = tangentFrame(N, T4);
+    const glm::vec3 mapped = glm::normalize(f.t * ts.x + f.b * ts.y + f.n * ts.z);
     const double aMap = glm::degrees(std::acos(std::clamp(glm::dot(mapped, truth), -1.0f, 1.0f)));
     sumMap += aMap;
     sumPlain += glm::degrees(std::acos(std::clamp(glm::dot(N, truth), -1.0f, 1.0f)));
@@ -227,11 +226,9 @@ TEST(NormalBake, EncodesInTheFrameTheGeometryPassDecodes) {
     if (glm::length(normal) < 0.1f || glm::length(d) < 0.1f || glm::length(glm::cross(glm::normalize(normal), t)) < 0.1f) continue;
     const glm::vec3 n = glm::normalize(d);
     const glm::vec3 ts = toTangentSpace(n, normal, glm::vec4(t, w));
-    const glm::vec3 N = glm::normalize(normal);
-    const glm::vec3 T = glm::normalize(t - N * glm::dot(N, t));
-    const glm::vec3 B = (w < 0.0f ? -1.0f : 1.0f) * glm::cross(N, T);
+    const TangentFrame f = tangentFrame(glm::normalize(normal), glm::vec4(t, w));
     EXPECT_NEAR(glm::length(ts), 1.0f, 1e-5f);
-    EXPECT_NEAR(glm::distance(glm::normalize(T * ts.x + B * ts.y + N * ts.z), n), 0.0f, 1e-5f) << "w " << w;
+    EXPECT_NEAR(glm::distance(glm::normalize(f.t * ts.x + f.b * ts.y + f.n * ts.z), n), 0.0f, 1e-5f) << "w " << w;
     ++checked;
   }
   EXPECT_GT(checked, 1500);
@@ -467,17 +464,46 @@ TEST(NormalBake, TakesTheNearestFacingSurfaceAndFillsTheMisses) {
   EXPECT_GT(unfilled, 0u);
   EXPECT_EQ(m.missedUnfilled, unfilled);
 
-  // A search just long enough for the 6 mm ledge puts it at the limit.
-  const BakedMaps tight = l.bake(0.00605f, 2);
-  EXPECT_EQ(tight.atLimit, up);
-  EXPECT_EQ(tight.missed, holes);
-  EXPECT_EQ(tight.beyondHalfReach, up);
+  // The 6 mm ledge at 0.995 of the reach is at the limit (kAtLimit, 0.99); at 0.985 of it, not
+  // yet, and the 3 and 2 mm hits stay under half the reach: a limit below 0.985 or above 0.995
+  // fails here.
+  for (const float share : {0.985f, 0.995f}) {
+    const BakedMaps tight = l.bake(0.006f / share, 2);
+    EXPECT_EQ(tight.atLimit, share > 0.99f ? up : 0u) << share;
+    EXPECT_EQ(tight.missed, holes) << share;
+    EXPECT_EQ(tight.beyondHalfReach, up) << share;
+  }
 
   // The same inputs give the same bytes whatever the threads.
   const BakedMaps again = l.bake(0.04f, 3);
   EXPECT_EQ(std::memcmp(again.offset.data(), m.offset.data(), m.offset.size() * sizeof(float)), 0);
   EXPECT_EQ(std::memcmp(again.normal.data(), m.normal.data(), m.normal.size() * sizeof(glm::vec3)), 0);
   EXPECT_EQ(again.distance.mean, m.distance.mean);
+}
+
+// The bake counts the chart texels whose normal lies below the tangent plane, however little:
+// over x < 0 the detailed surface's normals lean 0.001 below it, over x > 0 0.001 above.
+TEST(NormalBake, CountsTheMirroredNormals) {
+  const MeshData low = flatSquare(0.5f);
+  MeshData high;
+  addBox(high, {-0.6f, -0.01f, -0.6f}, {0.0f, 0.002f, 0.6f});
+  addBox(high, {0.0f, -0.01f, -0.6f}, {0.6f, 0.002f, 0.6f});
+  // The top faces (the fourth of each box): tangent space x = +x, y = -z, z = +y.
+  for (int k = 0; k < 4; ++k) {
+    high.vertices[12 + static_cast<size_t>(k)].normal = glm::normalize(glm::vec3(1.0f, -0.001f, 0.0f));
+    high.vertices[24 + 12 + static_cast<size_t>(k)].normal = glm::normalize(glm::vec3(1.0f, 0.001f, 0.0f));
+  }
+  const std::vector<Material> table{{"stone", glm::vec3(0.5f), 0.5f, 32.0f}};
+  const int size = 64;
+  const BakedMaps m = bakeMaps(low, {&high, nullptr, &table}, size, 0.01f, 2);
+  size_t below = 0;
+  for (const TexelPoint& p : texelPoints(low, size)) {
+    ASSERT_NEAR(m.normal[p.index].z, p.position.x < 0 ? -0.001f : 0.001f, 1e-5f) << p.position.x;
+    below += p.position.x < 0;
+  }
+  EXPECT_EQ(m.missed, 0u);
+  EXPECT_GT(below, 0u);
+  EXPECT_EQ(m.mirrored, below);
 }
 
 // A map holding one tangent-space normal everywhere.
@@ -549,14 +575,17 @@ TEST(Fidelity, KnownTiltAndSilhouettes) {
   }
 }
 
-// DXT5_NM rebuilds z >= 0: a normal below the tangent plane comes back mirrored, and is counted.
+// DXT5_NM rebuilds z >= 0: a normal below the tangent plane comes back mirrored, and is counted,
+// however little it is below.
 TEST(Textures, CountsTheNormalsDxt5nmMirrors) {
   std::vector<glm::vec3> n(16 * 16, glm::vec3(0, 0, 1));
   for (size_t i = 0; i < 37; ++i) n[i * 5] = glm::normalize(glm::vec3(0.3f, 0.2f, -0.8f));
+  for (size_t i = 0; i < 11; ++i) n[i * 5 + 1] = glm::normalize(glm::vec3(0.6f, 0.8f, -0.001f));
+  n[3] = glm::normalize(glm::vec3(0.6f, 0.8f, 0.001f));  // just above the plane: not mirrored
   n[255] = glm::vec3(1, 0, 0);  // in the plane: not mirrored
   size_t mirrored = 0;
   const auto px = decompressLevel(compressNormalMap(n, 16, 1, &mirrored), 0);
-  EXPECT_EQ(mirrored, 37u);
+  EXPECT_EQ(mirrored, 48u);
   const glm::vec3 back = decodeNormal(&px[0]);
   EXPECT_GT(back.z, 0.0f);
   EXPECT_NEAR(back.z, -n[0].z, 0.05f);

@@ -2,6 +2,8 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <random>
+
 #include "mesh.hpp"
 
 namespace ew {
@@ -59,6 +61,56 @@ TEST(Tangents, DegenerateUvStillGivesAFrame) {
   m.indices = {0, 1, 2};
   computeTangents(m);
   expectTangentFrame(m);
+}
+
+void expectNear(glm::vec3 a, glm::vec3 b, const char* what) {
+  EXPECT_NEAR(glm::distance(a, b), 0.0f, 1e-6f) << what << ": (" << a.x << ", " << a.y << ", " << a.z << ") vs (" << b.x << ", "
+                                                 << b.y << ", " << b.z << ")";
+}
+
+TEST(Tangents, FrameFromAnInterpolatedTangent) {
+  // Known frames: the tangent's part along the normal and its length go; w gives only a sign.
+  TangentFrame f = tangentFrame({0, 0, 1}, {2, 0, 0.5f, 0.3f});
+  expectNear(f.t, {1, 0, 0}, "t");
+  expectNear(f.b, {0, 1, 0}, "b");
+  expectNear(f.n, {0, 0, 1}, "n");
+  f = tangentFrame({0, 1, 0}, {1, 0, 0, -0.2f});
+  expectNear(f.t, {1, 0, 0}, "t");
+  expectNear(f.b, {0, 0, 1}, "b (w < 0)");
+  f = tangentFrame({0, 1, 0}, {1, 0, 0, 1});
+  expectNear(f.b, {0, 0, -1}, "b (w > 0)");
+  expectNear(tangentFrame({0, 1, 0}, {1, 0, 0, 0}).b, {0, 0, -1}, "b (w = 0, as the shader: not < 0)");
+  // No tangent, or one along the normal: cross(+y, N) while |N.y| < 0.9, else cross(+x, N).
+  expectNear(tangentFrame({0, 0, 1}, {0, 0, 3, 1}).t, {1, 0, 0}, "t along N");
+  expectNear(tangentFrame({0, 0.8f, 0.6f}, glm::vec4(0)).t, {1, 0, 0}, "no t, N.y 0.8");
+  expectNear(tangentFrame({0, 0.96f, 0.28f}, glm::vec4(0)).t, {0, -0.28f, 0.96f}, "no t, N.y 0.96");
+  expectNear(tangentFrame({0, -1, 0}, glm::vec4(0, 0, 0, -1)).t, {0, 0, -1}, "no t, N -y");
+  expectNear(tangentFrame({0, -1, 0}, glm::vec4(0, 0, 0, -1)).b, {-1, 0, 0}, "no t, N -y, w < 0");
+
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f), handedness(0.01f, 1.0f);
+  for (int i = 0; i < 1000; ++i) {
+    const glm::vec3 n = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)));
+    // Every fourth: no tangent at all.
+    const glm::vec3 t = i % 4 == 1 ? glm::vec3(0) : glm::vec3(u(rng), u(rng), u(rng));
+    const float w = handedness(rng);  // interpolated: any size
+    const TangentFrame up = tangentFrame(n, glm::vec4(t, w)), down = tangentFrame(n, glm::vec4(t, -w));
+    for (const TangentFrame& f : {up, down}) {
+      EXPECT_NEAR(glm::length(f.t), 1.0f, 1e-5f);
+      EXPECT_NEAR(glm::length(f.b), 1.0f, 1e-5f);
+      EXPECT_NEAR(glm::dot(f.t, f.n), 0.0f, 1e-5f);
+      EXPECT_NEAR(glm::dot(f.b, f.n), 0.0f, 1e-5f);
+      EXPECT_NEAR(glm::dot(f.t, f.b), 0.0f, 1e-5f);
+      EXPECT_EQ(f.n, n);
+    }
+    EXPECT_NEAR(glm::dot(glm::cross(up.t, up.b), n), 1.0f, 1e-5f) << "right-handed for w > 0";
+    EXPECT_EQ(down.t, up.t);
+    EXPECT_EQ(down.b, -up.b) << "w < 0 flips b alone";
+    if (i % 4 == 1)  // cross(helper, n): square to the helper axis
+      EXPECT_NEAR(glm::dot(up.t, std::abs(n.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0)), 0.0f, 1e-5f);
+    else  // along the tangent's part square to n
+      EXPECT_NEAR(glm::dot(up.t, glm::normalize(t - n * glm::dot(n, t))), 1.0f, 1e-5f);
+  }
 }
 
 TEST(BoundingSphere, HoldsEveryVertex) {
