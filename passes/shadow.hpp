@@ -1,9 +1,11 @@
 // Shadow pass. Reads: the scene's items that cast shadows and the light's view (fitShadowFrustum).
 // Writes: Shadow.Depth, a square DEPTH32F map (2048 by default) seen from the point light through
-// one perspective frustum looking down, fitted to the shadow casters, so it holds every point they
-// can shadow; a cube map would add the ceiling and the walls above the light, which nothing
-// shadows. Only casters are drawn: the room's shell shadows nothing of itself. Slope-scaled
-// polygon offset keeps lit surfaces from shadowing themselves.
+// one perspective frustum looking down, fitted to the shadow casters' bounding spheres, so it holds
+// every point they can shadow while they lie within 80 degrees of straight down (its widest,
+// kMaxShadowHalfAngleDegrees); a cube map would add what lies beyond, the ceiling and the walls
+// above the light, which no caster below the light can shadow. Only casters are drawn: the room's
+// shell shadows nothing of itself. Slope-scaled polygon offset keeps lit surfaces from shadowing
+// themselves.
 // The static casters change only when the light or the scene does, so they are drawn once into
 // Shadow.Static and kept; each frame copies it into Shadow.Depth and draws only the animated
 // casters (the raptor) on top.

@@ -11,7 +11,9 @@ float pcf3x3(sampler2DShadow shadowMap, vec2 uv, float ref) {
 }
 
 // 1 = fully lit. Points outside the light's frustum count as lit: the frustum is fitted to the
-// shadow casters as the light sees them, so no caster can shadow a point outside it.
+// shadow casters' bounding spheres as the light sees them (fitShadowFrustum, src/shading.hpp), so
+// no caster can shadow a point outside it, but for the part of a caster beyond the frustum's
+// widest, 80 degrees from straight down, whose shadow is lost.
 float shadowFactor(sampler2DShadow shadowMap, mat4 lightViewProj, vec3 P, float bias) {
   vec4 clip = lightViewProj * vec4(P, 1.0);
   if (clip.w <= 0.0) return 1.0;
