@@ -60,6 +60,11 @@ add_library(edelweiss_core STATIC
   passes/bloom.cpp
   passes/tonemap.cpp
   passes/overlay.cpp
+  debug_views/views.cpp
+  debug_views/view_pass.cpp
+  debug_views/exr_dump.cpp
+  debug_views/probe.cpp
+  debug_views/inspector.cpp
 )
 target_include_directories(edelweiss_core PUBLIC src passes shaders ${CMAKE_SOURCE_DIR})
 target_compile_definitions(edelweiss_core PUBLIC

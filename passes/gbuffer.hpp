@@ -26,15 +26,19 @@ struct GBufferChannel {
   int slot;     // MRT location; -1 for the depth attachment
   int binding;  // texture unit the lighting pass (and any reader) binds it to
   const char* contents;
+  // The debug views of the channel (debug_views/views.hpp): space-separated modes, each
+  // "mode[*scale][:label]", e.g. "g*255:shininess" shows green times 255 through a colour map.
+  const char* views;
 };
 
 inline constexpr GBufferChannel kGBufferChannels[] = {
     // Linear 10-bit rather than sRGB8: exact to decode everywhere (llvmpipe's sRGB decode is an
     // approximation, up to 2% off), and 4x finer than linear 8-bit in the darks.
-    {"GBuffer.Albedo", GL_RGB10_A2, 0, TEX_GBUFFER_ALBEDO, "rgb: linear base colour, a: 1"},
-    {"GBuffer.Normal", GL_RGBA16F, 1, TEX_GBUFFER_NORMAL, "xyz: world-space unit normal, w: 0"},
-    {"GBuffer.Specular", GL_RG8, 2, TEX_GBUFFER_SPECULAR, "r: specular intensity, g: shininess / 255 (SHININESS_SCALE)"},
-    {"GBuffer.Depth", GL_DEPTH_COMPONENT32F, -1, TEX_GBUFFER_DEPTH, "window-space depth, 1 = nothing drawn"},
+    {"GBuffer.Albedo", GL_RGB10_A2, 0, TEX_GBUFFER_ALBEDO, "rgb: linear base colour, a: 1", "colour"},
+    {"GBuffer.Normal", GL_RGBA16F, 1, TEX_GBUFFER_NORMAL, "xyz: world-space unit normal, w: 0", "normal"},
+    {"GBuffer.Specular", GL_RG8, 2, TEX_GBUFFER_SPECULAR, "r: specular intensity, g: shininess / 255 (SHININESS_SCALE)",
+     "r:intensity g*255:shininess"},
+    {"GBuffer.Depth", GL_DEPTH_COMPONENT32F, -1, TEX_GBUFFER_DEPTH, "window-space depth, 1 = nothing drawn", "linear raw"},
 };
 
 // "#define GBUFFER_ALBEDO_SLOT 0\n..." for every colour channel.

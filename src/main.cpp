@@ -13,6 +13,7 @@
 
 #include <unistd.h>
 
+#include "debug_views/inspector.hpp"
 #include "gl/context.hpp"
 #include "gl/shader.hpp"
 #include "image_io.hpp"
@@ -39,6 +40,8 @@ struct Options {
   double seconds = 0;
   std::string tour = EDELWEISS_TOUR_FILE, stop;
   int fps = 30, columns = 5;
+  std::string view, dumpExr;  // debug view and EXR dumps (debug_views/)
+  std::vector<int> probe;
 };
 
 // The shadow frustum the fit gave, and what one texel of the map covers on the floor below the light.
@@ -153,6 +156,8 @@ int run(const std::string& command, const Options& o) {
     throw std::runtime_error("unknown tonemap operator '" + o.tonemap + "' (linear, reinhard, aces)");
   std::string error;
   if (command != "tour" && !o.out.empty() && !ew::checkOutputPath(o.out, error)) throw std::runtime_error(error);
+  if (!o.dumpExr.empty() && !std::filesystem::is_directory(o.dumpExr))
+    throw std::runtime_error("--dump-exr " + o.dumpExr + ": the directory does not exist");
   // The tour file is read before anything slow, so a bad one is reported at once.
   ew::Tour tour;
   if (command != "frame" && !ew::loadTour(o.tour, ew::kEffectNames, tour, error)) throw std::runtime_error(error);
@@ -181,6 +186,9 @@ int run(const std::string& command, const Options& o) {
   if (o.look.size() == 3) scene.camera.target = {o.look[0], o.look[1], o.look[2]};
   ew::Ui ui(context->window());
   ew::UiInfo info{scene.name, "", 1.0f, context->renderer(), context->platform(), &renderer.graph.profiler(), {}};
+  ew::Inspector inspector(renderer, info, windowed);
+  inspector.settings().exposure = o.exposure;
+  inspector.select(o.view);
 
   // An EXR gets the linear HDR frame (Lighting.HDR); anything else the displayed sRGB image.
   const auto write = [&](ew::TexId ldr, const std::filesystem::path& path, bool quiet = false) {
@@ -216,6 +224,7 @@ int run(const std::string& command, const Options& o) {
     const ew::TourPose pose = path.at(t);
     renderer.effects = ew::withSwitches(userEffects, pose.switches);
     info.label = pose.label;
+    inspector.stop = pose.dwelling ? tour.stops[static_cast<size_t>(pose.stop)].name : "";
     info.labelAlpha = pose.labelAlpha;
     return frame(tourCamera(scene, pose), w, h, dt, t);
   };
@@ -233,6 +242,8 @@ int run(const std::string& command, const Options& o) {
     }
     renderer.graph.profiler().collect(true);
     if (!o.out.empty() && ldr.valid()) write(ldr, o.out);
+    if (o.probe.size() == 2) std::printf("%s\n", inspector.probe(o.probe[0], o.probe[1]).dump(2).c_str());
+    if (!o.dumpExr.empty()) std::fprintf(stderr, "edelweiss: wrote %s\n", inspector.dumpExr(o.dumpExr, frames - 1, "").c_str());
   } else if (command == "sheet") {  // one labelled frame per stop, where its effect shows (switched on)
     info.details = false;
     std::vector<ew::Image8> tiles;
@@ -289,6 +300,7 @@ int run(const std::string& command, const Options& o) {
     while (!context->shouldClose()) {
       glfwPollEvents();
       pollEffectKeys(context->window(), userEffects);
+      inspector.poll(context->window());
       bool pressed[4];
       for (int k = 0; k < 4; ++k) {
         const bool now = glfwGetKey(context->window(), keys[k]) == GLFW_PRESS;
@@ -368,6 +380,9 @@ int main(int argc, char** argv) {
   auto* frame = app.add_subcommand("frame", "Render frames; write the last one");
   frame->add_option("--out", o.out, "Image to write: .exr gets the linear HDR frame, other types the sRGB one");
   frame->add_option("--frames", o.frames, "How many frames to render (default 1)")->check(CLI::Range(1, 100000));
+  frame->add_option("--view", o.view, "Show a debug view: a buffer (GBuffer.Normal, GBuffer.Depth:raw, ...), grid, or split:NAME");
+  frame->add_option("--probe", o.probe, "Print every buffer at pixel X,Y (from the top left) as JSON")->delimiter(',')->expected(2);
+  frame->add_option("--dump-exr", o.dumpExr, "Write every buffer of the last frame into DIR/frame_NNNNN.exr");
   auto* tour = app.add_subcommand("tour", "Fly the museum tour: in a window, or headless into PNGs and an MP4");
   tour->add_option("--out", o.out, "Headless: directory for the frames and the video (default ./tour)");
   tour->add_option("--fps", o.fps, "Headless: frames per second of tour time (default 30)")->check(CLI::Range(1, 240));

@@ -49,6 +49,8 @@ public:
   glm::ivec2 size(TexId id) const { return {entries_.at(id.index).width, entries_.at(id.index).height}; }
   const std::string& name(TexId id) const { return entries_.at(id.index).name; }
   GLenum format(TexId id) const { return entries_.at(id.index).desc.format; }
+  // Every texture, in creation order: TexId{0} .. TexId{count() - 1} (debug views, EXR dumps).
+  uint32_t count() const { return static_cast<uint32_t>(entries_.size()); }
 
   // A complete framebuffer with these attachments (colour in MRT order); cached until one of
   // them is reallocated.

@@ -64,7 +64,8 @@ TexId Renderer::render(Scene& scene, const Camera& camera, int width, int height
   const GBufferOut g = gbuffer.add(graph, frame, scene.items);
   const TexId hdr = lighting.add(graph, g, shadowMap, frame);
   const TexId glow = effects.bloom ? bloom.add(graph, hdr).blurV : TexId{};
-  const TexId ldr = tonemap.add(graph, hdr, glow);
+  const TexId tonemapped = tonemap.add(graph, hdr, glow);
+  const TexId ldr = view ? view(graph, frame, tonemapped) : tonemapped;
   if (graph.profiler().mode() == gl::Profiler::Mode::GpuQuery) graph.profiler().collect(false);
   const TexId out = ui ? overlay.add(graph, ldr, ui()) : ldr;
   glBindFramebuffer(GL_FRAMEBUFFER, 0);

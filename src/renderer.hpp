@@ -54,6 +54,12 @@ public:
   // Copies the image render() returned to the default framebuffer (the window).
   void present(TexId ldr, int windowWidth, int windowHeight);
 
+  // When set, called after Tonemap and before the overlay with Tonemap.LDR; what it returns is
+  // shown (and drawn over) instead. The debug views (debug_views/) hook in here, so nothing of
+  // them runs inside a pass.
+  using ViewHook = std::function<TexId(RenderGraph&, const FrameInputs&, TexId ldr)>;
+  ViewHook view;
+
   Effects effects;
   RenderGraph graph;
   ShadowPass shadow;

@@ -167,4 +167,28 @@ glm::vec3 decodeNormalMap(glm::vec4 texel, bool dxt5nm, float scale) {
   return l2 > 1e-12f ? n / std::sqrt(l2) : glm::vec3(0, 0, 1);
 }
 
+ShadowLookup shadowLookup(const glm::mat4& lightViewProj, glm::vec3 P, float bias, int size,
+                          const std::function<float(glm::ivec2)>& stored) {
+  ShadowLookup r;
+  r.clip = lightViewProj * glm::vec4(P, 1.0f);
+  if (r.clip.w <= 0.0f) return r;
+  r.window = glm::vec3(r.clip) / r.clip.w * 0.5f + 0.5f;
+  if (glm::any(glm::lessThan(r.window, glm::vec3(0.0f))) || glm::any(glm::greaterThan(r.window, glm::vec3(1.0f)))) return r;
+  r.inside = true;
+  r.reference = r.window.z - bias;
+  const float n = static_cast<float>(size);
+  r.texel = glm::clamp(glm::ivec2(glm::floor(glm::vec2(r.window) * n)), glm::ivec2(0), glm::ivec2(size - 1));
+  r.lit = 0;
+  for (int dy = -1, i = 0; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx, ++i) {
+      // As the shader: the tap's uv moves a whole texel, then nearest filtering picks the texel.
+      const glm::vec2 uv = glm::vec2(r.window) + glm::vec2(dx, dy) / n;
+      const glm::ivec2 t = glm::clamp(glm::ivec2(glm::floor(uv * n)), glm::ivec2(0), glm::ivec2(size - 1));
+      r.taps[i] = stored(t);
+      r.lit += r.reference <= r.taps[i];
+    }
+  r.factor = static_cast<float>(r.lit) / 9.0f;
+  return r;
+}
+
 }  // namespace ew

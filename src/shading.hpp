@@ -87,6 +87,22 @@ struct HandShadingCase {
   glm::vec3 half{1.1778613f, 0.9265081f, 0.7035032f};  // shadow = 0.5
 };
 
+// The lighting pass's shadow lookup (shadowFactor in shaders/common/shadow.glsl) on the CPU, over
+// a stored size x size map (`stored(texel)`, rows bottom-up): P projected by the light, 3x3 taps
+// of a GL_LEQUAL comparison with nearest filtering and clamped edges. Outside the frustum: lit.
+struct ShadowLookup {
+  glm::vec4 clip{0.0f};     // lightViewProj * P
+  glm::vec3 window{0.0f};   // clip / w * 0.5 + 0.5: map uv and depth
+  bool inside = false;      // within the light's frustum (else lit, no taps)
+  float reference = 0.0f;   // window.z - bias, what each tap compares with
+  glm::ivec2 texel{0};      // the centre tap's texel
+  float taps[9] = {};       // stored depths, rows bottom-up from (-1, -1)
+  int lit = 9;              // taps with reference <= stored
+  float factor = 1.0f;      // lit / 9, or 1 outside
+};
+ShadowLookup shadowLookup(const glm::mat4& lightViewProj, glm::vec3 P, float bias, int size,
+                          const std::function<float(glm::ivec2)>& stored);
+
 glm::vec3 shadePoint(glm::vec3 P, glm::vec3 N, glm::vec3 albedo, float specular, float shininess,
                      glm::vec3 cameraPos, const PointLight& light, glm::vec3 ambient, float shadow);
 

@@ -63,7 +63,7 @@ void Ui::layout(const UiInfo& info, int width, int height, float dt) {
   const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
                                  ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
                                  ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoMove;
-  const bool stats = info.details || !info.lines.empty();
+  const bool stats = info.details || !info.lines.empty() || !info.inspect.empty();
   if (stats) {
     ImGui::SetNextWindowPos(ImVec2(10, 10));
     ImGui::SetNextWindowBgAlpha(0.55f);
@@ -94,8 +94,19 @@ void Ui::layout(const UiInfo& info, int width, int height, float dt) {
       ImGui::TextDisabled("(%s)", info.profiler->modeName());
     }
     for (const std::string& line : info.lines) ImGui::TextUnformatted(line.c_str());
+    if (!info.inspect.empty()) ImGui::Separator();
+    for (const std::string& line : info.inspect) ImGui::TextUnformatted(line.c_str());
   }
   if (stats) ImGui::End();  // whatever Begin returned
+
+  // Labels with a one-pixel shadow, so they read on any colour.
+  ImDrawList* fg = ImGui::GetForegroundDrawList();
+  for (const ScreenLabel& l : info.labels) {
+    const ImVec2 size = ImGui::CalcTextSize(l.text.c_str());
+    const ImVec2 at(l.x - l.alignX * size.x, l.y);
+    fg->AddText(ImVec2(at.x + 1, at.y + 1), IM_COL32(0, 0, 0, 255), l.text.c_str());
+    fg->AddText(at, IM_COL32(255, 255, 255, 255), l.text.c_str());
+  }
 
   if (!info.label.empty() && info.labelAlpha > 0.0f) {
     ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f, io.DisplaySize.y * 0.95f), 0, ImVec2(0.5f, 1.0f));

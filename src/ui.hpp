@@ -12,6 +12,13 @@ struct ImDrawData;
 
 namespace ew {
 
+// Text at a place in the frame (pixels from the top left), e.g. a debug view's colour-bar labels.
+struct ScreenLabel {
+  float x = 0, y = 0;
+  std::string text;
+  float alignX = 0.0f;  // 0: x is the text's left edge, 0.5: its centre, 1: its right edge
+};
+
 struct UiInfo {
   std::string title;  // e.g. the scene name
   std::string label;  // the effect being shown, faded in
@@ -20,6 +27,8 @@ struct UiInfo {
   const gl::Profiler* profiler = nullptr;
   std::vector<std::string> lines;  // below the times: counts, memory, the effect switches
   bool details = true;  // the title, renderer and times; without them only `lines` (none: no box)
+  std::vector<std::string> inspect;  // after `lines`: the debug view, its keys, the pixel probe
+  std::vector<ScreenLabel> labels;   // drawn over the frame, outside any window
 };
 
 class Ui {

@@ -55,6 +55,7 @@ add_executable(gl_tests
   gl/test_materials.cpp
   gl/test_textures.cpp
   gl/test_scene_features.cpp
+  gl/test_debug_views.cpp
 )
 target_compile_definitions(gl_tests PRIVATE
   EDELWEISS_TEST_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders"
