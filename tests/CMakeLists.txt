@@ -111,6 +111,22 @@ cli_fails(names_a_bad_scene "--scene nowhere: not a scene name \\(museum, test-r
           ARGS --headless --width 32 --height 18 --scene nowhere frame)
 cli_fails(names_an_unknown_effect "unknown effect 'glow' \\(normal-map, specular-map, parallax, pom, aniso, culling, animation, bloom, shadows\\)"
           ARGS --headless --width 32 --height 18 --disable glow frame)
+# Inspecting a frame (debug_views/): a grid of every view, the probe's JSON and an EXR dump that
+# OpenEXR's own exrinfo reads with its three parts; a bad view name and a missing dump directory.
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli_dump)
+cli_expect(inspects_a_frame ARGS --headless --gl-debug --width 160 --height 90 --scene test-room frame --view grid
+           --probe 80,60 --dump-exr ${CMAKE_CURRENT_BINARY_DIR}/cli_dump --out ${CMAKE_CURRENT_BINARY_DIR}/cli_grid.png
+           EXPECT "\"pcf\": " "\"GBuffer.Depth\": {" "wrote [^\n]*cli_dump/frame_00000.exr" "wrote [^\n]*cli_grid.png")
+find_program(EXRINFO exrinfo)
+if(EXRINFO)
+  add_test(NAME cli.exr_dump_reads_in_exrinfo COMMAND ${EXRINFO} -v ${CMAKE_CURRENT_BINARY_DIR}/cli_dump/frame_00000.exr)
+  set_tests_properties(cli.exr_dump_reads_in_exrinfo PROPERTIES DEPENDS cli.inspects_a_frame
+                       PASS_REGULAR_EXPRESSION "part 2: Shadow.*'Shadow.Depth.Z': float")
+endif()
+cli_fails(names_a_bad_view "--view: no debug view 'GBuffer.Nope' \\(views: [^)]*GBuffer.Albedo, GBuffer.Normal, GBuffer.Specular:intensity"
+          ARGS --headless --width 32 --height 18 --scene test-room frame --view GBuffer.Nope)
+cli_fails(names_a_missing_dump_directory "--dump-exr /nonexistent-edelweiss: the directory does not exist"
+          ARGS --headless --width 32 --height 18 --scene test-room frame --dump-exr /nonexistent-edelweiss)
 # The tour: headless frames (and a video), one stop, and a DISPLAY that does not answer.
 function(cli_tour name frames)
   cmake_parse_arguments(F "" "ENV;EXPECT" "ARGS" ${ARGN})
