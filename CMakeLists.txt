@@ -29,6 +29,10 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+find_path(RENDERDOC_INCLUDE_DIR renderdoc_app.h)  # the in-app API header behind --capture
+if(NOT RENDERDOC_INCLUDE_DIR)
+  message(FATAL_ERROR "renderdoc_app.h not found: apt-get install librenderdoc-dev")
+endif()
 
 set(EDELWEISS_FONT "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf" CACHE FILEPATH "Overlay font (fonts-dejavu-core)")
 
@@ -54,6 +58,7 @@ add_library(edelweiss_core STATIC
   src/ui.cpp
   src/tour.cpp
   src/video.cpp
+  src/capture.cpp
   passes/shadow.cpp
   passes/gbuffer.cpp
   passes/lighting.cpp
@@ -62,6 +67,7 @@ add_library(edelweiss_core STATIC
   passes/overlay.cpp
 )
 target_include_directories(edelweiss_core PUBLIC src passes shaders ${CMAKE_SOURCE_DIR})
+target_include_directories(edelweiss_core PRIVATE ${RENDERDOC_INCLUDE_DIR})
 target_compile_definitions(edelweiss_core PUBLIC
   EDELWEISS_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders"
   EDELWEISS_FONT="${EDELWEISS_FONT}"
@@ -70,7 +76,7 @@ target_compile_options(edelweiss_core PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(edelweiss_core PUBLIC
   PkgConfig::EPOXY PkgConfig::EGL PkgConfig::IMGUI glfw glm::glm
   PkgConfig::OIIO OpenEXR::OpenEXR TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer
-  nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
 add_executable(edelweiss src/main.cpp)
 target_compile_options(edelweiss PRIVATE -Wall -Wextra -Wpedantic)

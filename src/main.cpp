@@ -13,6 +13,7 @@
 
 #include <unistd.h>
 
+#include "capture.hpp"
 #include "gl/context.hpp"
 #include "gl/shader.hpp"
 #include "image_io.hpp"
@@ -30,7 +31,7 @@ struct Options {
   int width = 1280, height = 720;
   float exposure = 1.0f;
   std::string tonemap = "aces";
-  std::string out, model;
+  std::string out, model, capture;
   std::string scene = "museum", assets = EDELWEISS_ASSET_DIR;
   std::vector<std::string> enable, disable;
   double time = 0.0;
@@ -153,6 +154,8 @@ int run(const std::string& command, const Options& o) {
     throw std::runtime_error("unknown tonemap operator '" + o.tonemap + "' (linear, reinhard, aces)");
   std::string error;
   if (command != "tour" && !o.out.empty() && !ew::checkOutputPath(o.out, error)) throw std::runtime_error(error);
+  std::unique_ptr<ew::RenderDocCapture> capture;  // --capture: RenderDoc records the last frame
+  if (!o.capture.empty() && !(capture = ew::RenderDocCapture::attach(o.capture, error))) throw std::runtime_error(error);
   // The tour file is read before anything slow, so a bad one is reported at once.
   ew::Tour tour;
   if (command != "frame" && !ew::loadTour(o.tour, ew::kEffectNames, tour, error)) throw std::runtime_error(error);
@@ -225,12 +228,17 @@ int run(const std::string& command, const Options& o) {
     const int frames = std::max(o.frames, 1);
     ew::TexId ldr;
     for (int i = 0; i < frames; ++i) {
+      if (capture && i + 1 == frames) capture->begin();
       ldr = frame(scene.camera, o.width, o.height, 1.0f / 60.0f, o.time);
       if (windowed) {
         renderer.present(ldr, o.width, o.height);
         context->swapBuffers();
         glfwPollEvents();
       }
+    }
+    if (capture) {
+      if (!capture->end(error)) throw std::runtime_error(error);
+      std::fprintf(stderr, "edelweiss: wrote %s\n", o.capture.c_str());
     }
     renderer.graph.profiler().collect(true);
     if (!o.out.empty() && ldr.valid()) write(ldr, o.out);
@@ -368,6 +376,7 @@ int main(int argc, char** argv) {
 
   auto* frame = app.add_subcommand("frame", "Render frames; write the last one");
   frame->add_option("--out", o.out, "Image to write: .exr gets the linear HDR frame, other types the sRGB one");
+  frame->add_option("--capture", o.capture, "Capture the last frame into this RenderDoc .rdc file (run under RenderDoc)");
   frame->add_option("--frames", o.frames, "How many frames to render (default 1)")->check(CLI::Range(1, 100000));
   auto* tour = app.add_subcommand("tour", "Fly the museum tour: in a window, or headless into PNGs and an MP4");
   tour->add_option("--out", o.out, "Headless: directory for the frames and the video (default ./tour)");

@@ -124,6 +124,15 @@ cli_fails(names_a_bad_tour_line "bad_tour.txt:5:11: 'look' needs 3 numbers, foun
           ARGS --headless tour --tour ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_tour.txt)
 cli_fails(names_an_unknown_stop "the tour has no stop 'lobby' \\(instancing, culling, bloom,"
           ARGS --headless tour --stop lobby)
+# RenderDoc and apitrace (CI installs both, so these run rather than skip): one headless frame each,
+# checked for the passes as named markers and every GL object labelled.
+cli_fails(capture_says_how_to_get_renderdoc "--capture needs RenderDoc in the process from the start: run under `LD_PRELOAD="
+          ARGS --headless --width 32 --height 18 --scene test-room frame --capture ${CMAKE_CURRENT_BINARY_DIR}/no_renderdoc.rdc)
+# Debian's python3 (/usr/bin), not one earlier on PATH: python3-renderdoc is built for it alone.
+add_test(NAME tools.renderdoc_capture
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/renderdoc_capture.py $<TARGET_FILE:edelweiss> ${CMAKE_CURRENT_BINARY_DIR}/renderdoc)
+add_test(NAME tools.apitrace_frame
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apitrace_frame.py $<TARGET_FILE:edelweiss> ${CMAKE_CURRENT_BINARY_DIR}/apitrace)
 find_program(XVFB_RUN xvfb-run)
 if(XVFB_RUN)
   add_test(NAME cli.window_matches_headless
