@@ -129,10 +129,19 @@ cli_fails(names_an_unknown_stop "the tour has no stop 'lobby' \\(instancing, cul
 cli_fails(capture_says_how_to_get_renderdoc "--capture needs RenderDoc in the process from the start: run under `LD_PRELOAD="
           ARGS --headless --width 32 --height 18 --scene test-room frame --capture ${CMAKE_CURRENT_BINARY_DIR}/no_renderdoc.rdc)
 # Debian's python3 (/usr/bin), not one earlier on PATH: python3-renderdoc is built for it alone.
+set(preload "")
+if(EDELWEISS_SANITIZE)  # a preloaded library goes after the ASan runtime, which must come first
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE preload OUTPUT_STRIP_TRAILING_WHITESPACE)
+endif()
 add_test(NAME tools.renderdoc_capture
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/renderdoc_capture.py $<TARGET_FILE:edelweiss> ${CMAKE_CURRENT_BINARY_DIR}/renderdoc)
-add_test(NAME tools.apitrace_frame
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apitrace_frame.py $<TARGET_FILE:edelweiss> ${CMAKE_CURRENT_BINARY_DIR}/apitrace)
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/renderdoc_capture.py $<TARGET_FILE:edelweiss> ${CMAKE_CURRENT_BINARY_DIR}/renderdoc
+          ${preload})
+# Not under ASan: there egltrace.so aborts inside the real libEGL's first eglQueryString with
+# "free(): invalid size", before any frame (measured, apitrace 11.1): the tracer, not Edelweiss.
+if(NOT EDELWEISS_SANITIZE)
+  add_test(NAME tools.apitrace_frame
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apitrace_frame.py $<TARGET_FILE:edelweiss> ${CMAKE_CURRENT_BINARY_DIR}/apitrace)
+endif()
 find_program(XVFB_RUN xvfb-run)
 if(XVFB_RUN)
   add_test(NAME cli.window_matches_headless
