@@ -13,6 +13,7 @@
 
 #include <unistd.h>
 
+#include "capture.hpp"
 #include "debug_views/inspector.hpp"
 #include "gl/context.hpp"
 #include "gl/shader.hpp"
@@ -31,7 +32,7 @@ struct Options {
   int width = 1280, height = 720;
   float exposure = 1.0f;
   std::string tonemap = "aces";
-  std::string out, model;
+  std::string out, model, capture;
   std::string scene = "museum", assets = EDELWEISS_ASSET_DIR;
   std::vector<std::string> enable, disable;
   double time = 0.0;
@@ -158,6 +159,8 @@ int run(const std::string& command, const Options& o) {
   if (command != "tour" && !o.out.empty() && !ew::checkOutputPath(o.out, error)) throw std::runtime_error(error);
   if (!o.dumpExr.empty() && !std::filesystem::is_directory(o.dumpExr))
     throw std::runtime_error("--dump-exr " + o.dumpExr + ": the directory does not exist");
+  std::unique_ptr<ew::RenderDocCapture> capture;  // --capture: RenderDoc records the last frame
+  if (!o.capture.empty() && !(capture = ew::RenderDocCapture::attach(o.capture, error))) throw std::runtime_error(error);
   // The tour file is read before anything slow, so a bad one is reported at once.
   ew::Tour tour;
   if (command != "frame" && !ew::loadTour(o.tour, ew::kEffectNames, tour, error)) throw std::runtime_error(error);
@@ -234,12 +237,17 @@ int run(const std::string& command, const Options& o) {
     const int frames = std::max(o.frames, 1);
     ew::TexId ldr;
     for (int i = 0; i < frames; ++i) {
+      if (capture && i + 1 == frames) capture->begin();
       ldr = frame(scene.camera, o.width, o.height, 1.0f / 60.0f, o.time);
       if (windowed) {
         renderer.present(ldr, o.width, o.height);
         context->swapBuffers();
         glfwPollEvents();
       }
+    }
+    if (capture) {
+      if (!capture->end(error)) throw std::runtime_error(error);
+      std::fprintf(stderr, "edelweiss: wrote %s\n", o.capture.c_str());
     }
     renderer.graph.profiler().collect(true);
     if (!o.out.empty() && ldr.valid()) write(ldr, o.out);
@@ -380,6 +388,7 @@ int main(int argc, char** argv) {
 
   auto* frame = app.add_subcommand("frame", "Render frames; write the last one");
   frame->add_option("--out", o.out, "Image to write: .exr gets the linear HDR frame, other types the sRGB one");
+  frame->add_option("--capture", o.capture, "Capture the last frame into this RenderDoc .rdc file (run under RenderDoc)");
   frame->add_option("--frames", o.frames, "How many frames to render (default 1)")->check(CLI::Range(1, 100000));
   frame->add_option("--view", o.view, "Show a debug view: a buffer (GBuffer.Normal, GBuffer.Depth:raw, ...), grid, or split:NAME");
   frame->add_option("--probe", o.probe, "Print every buffer at pixel X,Y (from the top left) as JSON")->delimiter(',')->expected(2);
