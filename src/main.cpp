@@ -188,7 +188,11 @@ int run(const std::string& command, const Options& o) {
   if (o.eye.size() == 3) scene.camera.position = {o.eye[0], o.eye[1], o.eye[2]};
   if (o.look.size() == 3) scene.camera.target = {o.look[0], o.look[1], o.look[2]};
   ew::Ui ui(context->window());
-  ew::UiInfo info{scene.name, "", 1.0f, context->renderer(), context->platform(), &renderer.graph.profiler(), {}};
+  ew::UiInfo info;
+  info.title = scene.name;
+  info.renderer = context->renderer();
+  info.platform = context->platform();
+  info.profiler = &renderer.graph.profiler();
   ew::Inspector inspector(renderer, info, windowed);
   inspector.settings().exposure = o.exposure;
   inspector.select(o.view);
@@ -221,11 +225,9 @@ int run(const std::string& command, const Options& o) {
     };
     return o.overlay ? renderer.render(scene, camera, w, h, overlay, seconds) : renderer.render(scene, camera, w, h, nullptr, seconds);
   };
-  std::optional<ew::TourPath> tourPath;
+  std::optional<ew::TourPath> tourPath;  // the tour and the sheet only
   if (!tour.stops.empty()) tourPath.emplace(tour);
-  const ew::TourPath& path = *tourPath;  // used only by the tour and the sheet
-  const auto tourFrame = [&](double t, int w, int h, float dt) {
-    const ew::TourPose pose = path.at(t);
+  const auto tourFrame = [&](double t, const ew::TourPose& pose, int w, int h, float dt) {
     renderer.effects = ew::withSwitches(userEffects, pose.switches);
     info.label = pose.label;
     inspector.stop = pose.dwelling ? tour.stops[static_cast<size_t>(pose.stop)].name : "";
@@ -258,7 +260,8 @@ int run(const std::string& command, const Options& o) {
     countsShown = false;
     std::vector<ew::Image8> tiles;
     for (size_t k : stops) {
-      tourFrame(path.showcase(k), o.width, o.height, 1.0f / 30.0f);
+      const double t = tourPath->showcase(k);
+      tourFrame(t, tourPath->at(t), o.width, o.height, 1.0f / 30.0f);
       tiles.push_back(ew::readbackLDR(renderer.graph, renderer.graph.find(o.overlay ? "Overlay.LDR" : "Tonemap.LDR")));
     }
     const std::filesystem::path out = o.out.empty() ? "sheet.png" : o.out;
@@ -273,18 +276,18 @@ int run(const std::string& command, const Options& o) {
     for (const auto& entry : std::filesystem::directory_iterator(dir))  // a longer run's frames would join the video
       if (entry.path().filename().string().starts_with("frame_") && entry.path().extension() == ".png") std::filesystem::remove(entry.path(), ec);
     // The whole loop, or the dwell of the one stop --stop names.
-    const double begin = o.stop.empty() ? 0.0 : path.dwellStart(stops[0]);
-    const double length = o.stop.empty() ? path.duration() : tour.stops[stops[0]].dwell;
+    const double begin = o.stop.empty() ? 0.0 : tourPath->dwellStart(stops[0]);
+    const double length = o.stop.empty() ? tourPath->duration() : tour.stops[stops[0]].dwell;
     std::vector<double> times;
     for (int f = 0; f < static_cast<int>(std::ceil(length * o.fps - 1e-9)); ++f) times.push_back(begin + f / static_cast<double>(o.fps));
     if (o.frames > 0 && static_cast<size_t>(o.frames) < times.size()) times.resize(static_cast<size_t>(o.frames));
     const bool tty = isatty(fileno(stderr));
     for (size_t f = 0; f < times.size(); ++f) {
-      const ew::TexId ldr = tourFrame(times[f], o.width, o.height, 1.0f / static_cast<float>(o.fps));
+      const ew::TourPose pose = tourPath->at(times[f]);
+      const ew::TexId ldr = tourFrame(times[f], pose, o.width, o.height, 1.0f / static_cast<float>(o.fps));
       char name[32];
       std::snprintf(name, sizeof name, "frame_%05zu.png", f);
       write(ldr, dir / name, true);
-      const ew::TourPose pose = path.at(times[f]);
       if (tty || f + 1 == times.size() || f % 100 == 0)
         std::fprintf(stderr, "%sedelweiss: frame %zu/%zu at %.2f s, %s '%s'%s", tty ? "\r" : "", f + 1, times.size(), times[f],
                      pose.dwelling ? "at" : "flying to", tour.stops[static_cast<size_t>(pose.stop)].name.c_str(), tty ? "   " : "\n");
@@ -300,7 +303,7 @@ int run(const std::string& command, const Options& o) {
     }
     renderer.graph.profiler().collect(true);
   } else {  // windowed tour, in real time and looping: Escape quits, Space pauses, arrows jump between stops
-    double t = o.stop.empty() ? 0.0 : path.dwellStart(stops[0]), shown = 0.0;
+    double t = o.stop.empty() ? 0.0 : tourPath->dwellStart(stops[0]), shown = 0.0;
     bool paused = false;
     const auto start = std::chrono::steady_clock::now();
     auto last = start;
@@ -319,24 +322,24 @@ int run(const std::string& command, const Options& o) {
       if (pressed[0]) break;
       if (pressed[1]) paused = !paused;
       if (pressed[2] || pressed[3]) {  // to the start of this stop's dwell, the previous or the next
-        const ew::TourPose pose = path.at(t);
-        const size_t n = path.stops(), here = static_cast<size_t>(pose.stop);
+        const ew::TourPose pose = tourPath->at(t);
+        const size_t n = tourPath->stops(), here = static_cast<size_t>(pose.stop);
         const size_t to = pressed[3] ? (pose.dwelling ? here + 1 : here) % n : (here + n - 1) % n;
-        t = path.dwellStart(to);
+        t = tourPath->dwellStart(to);
       }
       const auto now = std::chrono::steady_clock::now();
       const float dt = std::chrono::duration<float>(now - last).count();
       last = now;
       shown += dt;
       if (o.seconds > 0 && shown > o.seconds) break;
-      if (!paused) t = std::fmod(t + dt, path.duration());
+      if (!paused) t = std::fmod(t + dt, tourPath->duration());
       int w = 0, h = 0;
       context->framebufferSize(w, h);
       if (w <= 0 || h <= 0) {  // minimised: nothing to draw into
         glfwWaitEventsTimeout(0.1);
         continue;
       }
-      const ew::TexId ldr = tourFrame(t, w, h, dt);
+      const ew::TexId ldr = tourFrame(t, tourPath->at(t), w, h, dt);
       renderer.present(ldr, w, h);
       context->swapBuffers();
     }

@@ -80,12 +80,12 @@ public:
       tour.stops.push_back({});
       tour.stops.back().name = name;
       stopLines_[std::string(name)] = line_;
-      current_ = &tour.stops.back();
+      reading_ = true;
       seen_.clear();
       return;
     }
-    if (!current_) fail(t[0].column, "'" + std::string(key) + "' before the first 'stop'");
-    TourStop& s = *current_;
+    if (!reading_) fail(t[0].column, "'" + std::string(key) + "' before the first 'stop'");
+    TourStop& s = tour.stops.back();
     const auto once = [&] {
       if (!seen_.insert(std::string(key)).second) fail(t[0].column, "'" + std::string(key) + "' given twice in stop '" + s.name + "'");
     };
@@ -123,16 +123,15 @@ public:
   }
 
   // Checks the stop just read is complete.
-  void finish(Tour& tour) {
-    if (!current_) return;
-    const TourStop& s = *current_;
+  void finish(const Tour& tour) {
+    if (!reading_) return;
+    const TourStop& s = tour.stops.back();
     const size_t at = stopLines_[s.name];
     for (const char* field : {"label", "eye", "look"})
       if (!seen_.count(field)) throw Bad{at, 1, "stop '" + s.name + "' has no '" + field + "'"};
     if (glm::length(s.look - s.eye) < 1e-3f) throw Bad{at, 1, "stop '" + s.name + "' looks at its own eye"};
     if (s.turn && glm::length(*s.turn - s.eye) < 1e-3f) throw Bad{at, 1, "stop '" + s.name + "' turns to its own eye"};
-    (void)tour;
-    current_ = nullptr;
+    reading_ = false;
   }
 
 private:
@@ -162,7 +161,7 @@ private:
 
   std::span<const char* const> effects_;
   size_t line_ = 0;
-  TourStop* current_ = nullptr;
+  bool reading_ = false;  // a stop has begun: statements fill tour.stops.back()
   std::map<std::string, size_t> stopLines_;
   std::set<std::string> seen_;
 };
@@ -172,7 +171,6 @@ private:
 bool parseTour(std::string_view text, const std::string& file, std::span<const char* const> effects, Tour& tour,
                std::string& error) {
   tour = {};
-  tour.stops.reserve(kMaxStops);  // Parser keeps a pointer to the stop being read
   if (text.size() > kMaxTourBytes) {
     error = file + ": larger than 1 MiB, not a tour file";
     return false;
@@ -195,7 +193,6 @@ bool parseTour(std::string_view text, const std::string& file, std::span<const c
     tour = {};
     return false;
   }
-  tour.stops.shrink_to_fit();
   return true;
 }
 

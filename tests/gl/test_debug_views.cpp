@@ -70,15 +70,7 @@ protected:
     graph.upload(graph.texture("Shadow.Depth", {GL_DEPTH_COMPONENT32F, SizeRule::Fixed, S, S}), map);
     graph.upload(graph.texture("Tonemap.LDR", {GL_RGBA8, SizeRule::Full}), ldr);
 
-    frame.width = W, frame.height = H;
-    frame.cameraPos = {0.5f, 2.0f, 6.0f};
-    frame.view = glm::lookAt(frame.cameraPos, glm::vec3(0, 0.5f, 0), glm::vec3(0, 1, 0));
-    frame.proj = glm::perspective(glm::radians(60.0f), float(W) / H, 0.1f, 50.0f);
-    frame.viewProj = frame.proj * frame.view;
-    frame.invViewProj = glm::inverse(frame.viewProj);
-    frame.light = {{1.0f, 4.0f, 1.0f}, {1.0f, 0.9f, 0.7f}, 5.0f, {1.0f, 0.09f, 0.032f}};
-    frame.ambient = {0.05f, 0.06f, 0.07f};
-    frame.lightView = fitShadowFrustum(frame.light, {}, {{-10, 0, -7}, {10, 6, 7}});
+    frame = test::syntheticFrame(W, H);
   }
 
   glm::vec4 texel(const std::vector<float>& t, TexId id, glm::ivec2 p) const {
