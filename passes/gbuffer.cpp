@@ -120,7 +120,10 @@ GBufferOut GBufferPass::add(RenderGraph& graph, const FrameInputs& frame, std::s
   glClearNamedFramebufferfv(fb, GL_DEPTH, 0, &one);
 
   const Frustum frustum = frustumFromMatrix(frame.viewProj);
-  const DrawList list = buildDrawList(items, settings.culling ? &frustum : nullptr);
+  // Nearest first: llvmpipe tests depth before it shades, so what a nearer surface hides costs
+  // little. In scene order the museum's room came first and its parallax-mapped, anisotropically
+  // filtered floor was shaded in full under every statue (the G-buffer pass 10% slower).
+  const DrawList list = buildDrawList(nearestFirst(items, frame.cameraPos), settings.culling ? &frustum : nullptr);
   stats_ = {list.drawn(), list.culled, list.batches.size()};
   instances_.upload(list.instances);
 

@@ -1,5 +1,6 @@
 // Geometry pass. Reads: the scene's items (culled against the view frustum, grouped into one
-// instanced draw per mesh and material), their materials' maps, the camera. Writes the G-buffer:
+// instanced draw per mesh and material, drawn nearest first: nearestFirst), their materials'
+// maps, the camera. Writes the G-buffer:
 // GBuffer.Albedo, GBuffer.Normal, GBuffer.Specular (colour attachments, in the MRT slots of
 // kGBufferChannels) and GBuffer.Depth. Per fragment: the parallax shift from the height map
 // first, then albedo, specular and the tangent-space normal map fetched at the shifted uv, the

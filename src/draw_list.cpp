@@ -1,5 +1,6 @@
 #include "draw_list.hpp"
 
+#include <algorithm>
 #include <map>
 
 #include "common/bindings.h"
@@ -11,6 +12,19 @@ InstanceTransform instanceTransform(const glm::mat4& model) {
   const glm::mat3 n = glm::transpose(glm::inverse(m));
   const float mirror = glm::determinant(m) < 0.0f ? -1.0f : 1.0f;  // a mirror flips the bitangent
   return {model, {glm::vec4(n[0], mirror), glm::vec4(n[1], 0.0f), glm::vec4(n[2], 0.0f)}};
+}
+
+std::vector<DrawItem> nearestFirst(std::span<const DrawItem> items, glm::vec3 eye) {
+  std::vector<std::pair<float, size_t>> order(items.size());
+  for (size_t i = 0; i < items.size(); ++i) {
+    const BoundingSphere b = worldBounds(items[i]);
+    order[i] = {glm::distance(b.center, eye) + b.radius, i};
+  }
+  std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<DrawItem> out;
+  out.reserve(items.size());
+  for (const auto& [key, i] : order) out.push_back(items[i]);
+  return out;
 }
 
 DrawList buildDrawList(std::span<const DrawItem> items, const Frustum* frustum, const std::function<bool(const DrawItem&)>& keep) {

@@ -34,6 +34,12 @@ struct DrawList {
   size_t drawn() const { return instances.size(); }
 };
 
+// The items in the order to draw them seen from `eye`: by the far side of their bounding sphere
+// (distance to its centre plus its radius), nearest first, ties in their given order. Nearer
+// surfaces then fill the depth buffer before what they hide is shaded, and whatever encloses the
+// eye (a room's shell, the costliest per pixel in the museum) comes last, after everything in it.
+std::vector<DrawItem> nearestFirst(std::span<const DrawItem> items, glm::vec3 eye);
+
 // The items `keep` accepts (all when empty), less those outside `frustum` (none culled when null).
 DrawList buildDrawList(std::span<const DrawItem> items, const Frustum* frustum,
                        const std::function<bool(const DrawItem&)>& keep = {});

@@ -163,6 +163,8 @@ int bakeModel(const std::filesystem::path& manifest, const std::filesystem::path
 
   ew::MeshFile low;
   low.mesh = std::move(atlas.mesh);
+  // Last, once nothing needs the atlas' per-triangle charts any more: only the drawing order changes.
+  ew::bake::optimizeVertexCache(low.mesh);
   low.bounds = ew::computeBoundingSphere(low.mesh.vertices);
   if (animation) {
     low.keyframes = std::move(keyframes);

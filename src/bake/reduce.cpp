@@ -38,4 +38,10 @@ Reduction reduceMesh(const MeshData& detailed, size_t targetTriangles) {
   return r;
 }
 
+void optimizeVertexCache(MeshData& m) {
+  std::vector<uint32_t> reordered(m.indices.size());
+  meshopt_optimizeVertexCache(reordered.data(), m.indices.data(), m.indices.size(), m.vertices.size());
+  m.indices = std::move(reordered);
+}
+
 }  // namespace ew::bake

@@ -142,6 +142,59 @@ TEST_F(SceneFeatures, CachedStaticShadowsEqualAFullRedraw) {
   EXPECT_TRUE(cached.shadow.stats().staticRedrawn);
 }
 
+// Items go nearest first by the far side of their bounding sphere (distance to the centre plus
+// the radius), worked out here by hand: a cube of half-size 0.5 has radius sqrt(3)/2 scaled.
+TEST_F(SceneFeatures, NearestFirstOrdersByTheFarSideOfTheBounds) {
+  const GpuMesh cube(makeBox(glm::vec3(0.5f)), "Mesh.Cube");
+  const auto at = [&](glm::vec3 p, float scale) {
+    return DrawItem{&cube, glm::scale(glm::translate(glm::mat4(1.0f), p), glm::vec3(scale)), nullptr};
+  };
+  const float r = std::sqrt(3.0f) / 2.0f;
+  // Far sides from the origin: 3 + r, 2 + 4 r (nearer centre, but bigger), sqrt(17) + r / 2, then
+  // a shell around the eye, 5 + 20 r; and 3 + r again after the first, which must keep its place.
+  const std::vector<DrawItem> items{at({0, 0, 5}, 20), at({0, 0, -2}, 4), at({1, 0, -4}, 0.5f), at({0, 0, -3}, 1),
+                                    at({0, 3, 0}, 1)};
+  const float expected[] = {3 + r, 3 + r, std::sqrt(17.0f) + r / 2, 2 + 4 * r, 5 + 20 * r};
+  const size_t order[] = {3, 4, 2, 1, 0};
+  const std::vector<DrawItem> sorted = nearestFirst(items, glm::vec3(0));
+  ASSERT_EQ(sorted.size(), items.size());
+  for (size_t i = 0; i < sorted.size(); ++i) {
+    EXPECT_EQ(sorted[i].model, items[order[i]].model) << "place " << i;
+    const BoundingSphere b = worldBounds(sorted[i]);
+    EXPECT_TRUE(test::near(glm::length(b.center) + b.radius, expected[i], 1e-5f)) << "place " << i;
+  }
+}
+
+// The geometry pass draws in that order: two squares facing the camera in one plane, so at every
+// pixel both have the same depth and (depth test LESS) the first drawn keeps it. Listed large
+// first, the small one is drawn first because its far side is nearer.
+TEST_F(SceneFeatures, GeometryPassDrawsNearestFirst) {
+  Scene s = makeTestScene();
+  s.items.clear();
+  s.meshes.push_back(std::make_unique<GpuMesh>(makeBox({2.0f, 2.0f, 0.05f}), "Mesh.Large"));
+  s.meshes.push_back(std::make_unique<GpuMesh>(makeBox({0.5f, 0.5f, 0.05f}), "Mesh.Small"));
+  for (glm::vec3 albedo : {glm::vec3(1, 0, 0), glm::vec3(0, 0, 1)}) {
+    s.materials.push_back(std::make_unique<Material>());
+    s.materials.back()->albedo = albedo;
+  }
+  const size_t n = s.meshes.size(), m = s.materials.size();
+  const glm::mat4 place = glm::translate(glm::mat4(1.0f), glm::vec3(0, 0, -3));
+  s.items.push_back({s.meshes[n - 2].get(), place, s.materials[m - 2].get()});
+  s.items.push_back({s.meshes[n - 1].get(), place, s.materials[m - 1].get()});
+  s.camera.position = glm::vec3(0);
+  s.camera.target = glm::vec3(0, 0, -1);
+  Renderer r(gl::Profiler::Mode::CpuSync);
+  r.render(s, s.camera, W, H, nullptr);
+  const std::vector<float> albedo = gbuffer(r, "GBuffer.Albedo"), depth = gbuffer(r, "GBuffer.Depth");
+  const auto at = [](int x, int y) { return static_cast<size_t>(y) * W + static_cast<size_t>(x); };
+  ASSERT_EQ(depth.size(), at(0, H));  // one value per pixel
+  EXPECT_LT(depth[at(W / 2, H / 2)], 1.0f);
+  EXPECT_EQ(depth[at(W / 2, H / 2)], depth[at(W / 2 + 30, H / 2)]) << "one plane, one depth";
+  EXPECT_EQ(albedo[4 * at(W / 2, H / 2) + 2], 1.0f) << "the small square, drawn first";
+  EXPECT_EQ(albedo[4 * at(W / 2, H / 2)], 0.0f);
+  EXPECT_EQ(albedo[4 * at(W / 2 + 30, H / 2)], 1.0f) << "the large one around it";
+}
+
 // Effects switched off do what they say: no shadow pass and no bloom pass run, and the frame
 // differs from the full one.
 TEST_F(SceneFeatures, ShadowsAndBloomSwitchOff) {

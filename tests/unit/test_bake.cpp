@@ -7,6 +7,10 @@
 #include <limits>
 #include <map>
 #include <random>
+#include <set>
+#include <numeric>
+#include <algorithm>
+#include <array>
 
 #include "atlas.hpp"
 #include "bake_maps.hpp"
@@ -159,6 +163,72 @@ TEST(Atlas, HasNoOverlapsAndKeepsItsGutters) {
     ASSERT_LE(v.uv.y, 1.0f);
   }
   EXPECT_EQ(b.atlas.mesh.indices.size(), b.atlas.chartOfTriangle.size() * 3);
+}
+
+// The cache order draws the same triangles, each with its winding, over the same vertices, and
+// shades fewer vertices: counted with a FIFO cache of 16 and with Mesa's vertex splitter (runs of
+// 1023 indices, a direct-mapped cache of 256, index mod 256), the one llvmpipe uses.
+double fifoShadings(const std::vector<uint32_t>& indices, size_t cacheSize) {
+  std::vector<uint32_t> fifo;
+  size_t shaded = 0;
+  for (uint32_t i : indices) {
+    if (std::find(fifo.begin(), fifo.end(), i) != fifo.end()) continue;
+    ++shaded;
+    fifo.push_back(i);
+    if (fifo.size() > cacheSize) fifo.erase(fifo.begin());
+  }
+  return static_cast<double>(shaded) / static_cast<double>(indices.size() / 3);
+}
+
+double splitterShadings(const std::vector<uint32_t>& indices) {
+  size_t shaded = 0;
+  for (size_t start = 0; start < indices.size(); start += 1023) {
+    std::vector<int64_t> cache(256, -1);
+    for (size_t i = start; i < std::min(indices.size(), start + 1023); ++i)
+      if (cache[indices[i] % 256] != indices[i]) {
+        cache[indices[i] % 256] = indices[i];
+        ++shaded;
+      }
+  }
+  return static_cast<double>(shaded) / static_cast<double>(indices.size() / 3);
+}
+
+// Each triangle rotated to start at its smallest index: the same triangle with the same winding.
+std::multiset<std::array<uint32_t, 3>> triangleSet(const std::vector<uint32_t>& idx) {
+  std::multiset<std::array<uint32_t, 3>> out;
+  for (size_t t = 0; t + 2 < idx.size(); t += 3) {
+    std::array<uint32_t, 3> tri{idx[t], idx[t + 1], idx[t + 2]};
+    std::rotate(tri.begin(), std::min_element(tri.begin(), tri.end()), tri.end());
+    out.insert(tri);
+  }
+  return out;
+}
+
+TEST(VertexCache, SameTrianglesFewerShadings) {
+  MeshData before = bumpyBake().atlas.mesh;
+  // As the reduction leaves it, the order is already fairly local; shuffled, it is the worst case.
+  std::mt19937 rng(7);
+  std::vector<size_t> order(before.indices.size() / 3);
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::shuffle(order.begin(), order.end(), rng);
+  MeshData shuffled = before;
+  for (size_t t = 0; t < order.size(); ++t)
+    for (size_t k = 0; k < 3; ++k) shuffled.indices[3 * t + k] = before.indices[3 * order[t] + k];
+  for (const MeshData* in : {&before, &shuffled}) {
+    MeshData after = *in;
+    optimizeVertexCache(after);
+    ASSERT_EQ(after.indices.size(), in->indices.size());
+    EXPECT_EQ(triangleSet(after.indices), triangleSet(in->indices));
+    ASSERT_EQ(after.vertices.size(), in->vertices.size());
+    EXPECT_EQ(std::memcmp(after.vertices.data(), in->vertices.data(), in->vertices.size() * sizeof(Vertex)), 0);
+    const double fifoIn = fifoShadings(in->indices, 16), fifoOut = fifoShadings(after.indices, 16);
+    const double splitIn = splitterShadings(in->indices), splitOut = splitterShadings(after.indices);
+    // A closed mesh has about half as many vertices as triangles: 0.5 shadings each is the floor.
+    EXPECT_LT(fifoOut, 0.85) << "in " << fifoIn;
+    EXPECT_LT(splitOut, 0.8) << "in " << splitIn;
+    EXPECT_LT(fifoOut, fifoIn - 0.1);
+    EXPECT_LT(splitOut, splitIn - 0.1);
+  }
 }
 
 // Ground truth without the detailed mesh: sphere-trace the recipe's own distance function along
