@@ -122,7 +122,7 @@ GBufferOut GBufferPass::add(RenderGraph& graph, const FrameInputs& frame, std::s
   const Frustum frustum = frustumFromMatrix(frame.viewProj);
   // Nearest first: llvmpipe tests depth before it shades, so what a nearer surface hides costs
   // little. In scene order the museum's room came first and its parallax-mapped, anisotropically
-  // filtered floor was shaded in full under every statue (the G-buffer pass 10% slower).
+  // filtered floor was shaded in full under every statue (the G-buffer pass about 8% slower).
   const DrawList list = buildDrawList(nearestFirst(items, frame.cameraPos), settings.culling ? &frustum : nullptr);
   stats_ = {list.drawn(), list.culled, list.batches.size()};
   instances_.upload(list.instances);
