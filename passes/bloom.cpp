@@ -12,15 +12,18 @@ BloomPass::BloomPass()
       blur_(buildProgram("Bloom.BlurProgram",
                          {{GL_VERTEX_SHADER, "common/fullscreen.vert"}, {GL_FRAGMENT_SHADER, "bloom/blur.frag"}})),
       uThreshold_(requireUniform(bright_, "u_threshold")),
+      uKnee_(requireUniform(bright_, "u_knee")),
       uWeights_(requireUniform(blur_, "u_weights")),
       uDirection_(requireUniform(blur_, "u_direction")) {}
+
+static_assert(BLOOM_DOWNSAMPLE == 4, "Bloom.* are SizeRule::Quarter");
 
 BloomOut BloomPass::add(RenderGraph& graph, TexId hdr) {
   auto scope = graph.pass("Bloom");
   BloomOut out;
-  out.bright = graph.texture("Bloom.Bright", {GL_RGBA16F, SizeRule::Half});
-  out.blurH = graph.texture("Bloom.BlurH", {GL_RGBA16F, SizeRule::Half});
-  out.blurV = graph.texture("Bloom.BlurV", {GL_RGBA16F, SizeRule::Half});
+  out.bright = graph.texture("Bloom.Bright", {GL_RGBA16F, SizeRule::Quarter});
+  out.blurH = graph.texture("Bloom.BlurH", {GL_RGBA16F, SizeRule::Quarter});
+  out.blurV = graph.texture("Bloom.BlurV", {GL_RGBA16F, SizeRule::Quarter});
   const glm::ivec2 size = graph.size(out.bright);
   glViewport(0, 0, size.x, size.y);
   glDisable(GL_DEPTH_TEST);
@@ -28,6 +31,7 @@ BloomOut BloomPass::add(RenderGraph& graph, TexId hdr) {
 
   glBindFramebuffer(GL_FRAMEBUFFER, graph.framebuffer("Bloom.BrightFB", {out.bright}));
   glProgramUniform1f(bright_.id(), uThreshold_, settings.threshold);
+  glProgramUniform1f(bright_.id(), uKnee_, settings.knee);
   glBindTextureUnit(TEX_SOURCE, graph.glName(hdr));
   glUseProgram(bright_.id());
   triangle_.draw();

@@ -33,7 +33,9 @@ inline constexpr GBufferChannel kGBufferChannels[] = {
     // approximation, up to 2% off), and 4x finer than linear 8-bit in the darks.
     {"GBuffer.Albedo", GL_RGB10_A2, 0, TEX_GBUFFER_ALBEDO, "rgb: linear base colour, a: 1"},
     {"GBuffer.Normal", GL_RGBA16F, 1, TEX_GBUFFER_NORMAL, "xyz: world-space unit normal, w: 0"},
-    {"GBuffer.Specular", GL_RG8, 2, TEX_GBUFFER_SPECULAR, "r: specular intensity, g: shininess / 255 (SHININESS_SCALE)"},
+    // Half floats: the intensity of a polished metal's lobe is well above 1 (F0 (n + 8) / 8, see
+    // gltf_scene.hpp), and every integer exponent up to 2048 is exact.
+    {"GBuffer.Specular", GL_RG16F, 2, TEX_GBUFFER_SPECULAR, "r: specular intensity, g: shininess"},
     {"GBuffer.Depth", GL_DEPTH_COMPONENT32F, -1, TEX_GBUFFER_DEPTH, "window-space depth, 1 = nothing drawn"},
 };
 

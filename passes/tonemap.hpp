@@ -10,7 +10,7 @@ namespace ew {
 
 struct TonemapSettings {
   float exposure = 1.0f;
-  float bloomStrength = 0.6f;
+  float bloomStrength = 1.0f;  // the glow adds as much light again as the part above the threshold
   Tonemap op = Tonemap::Aces;
 };
 

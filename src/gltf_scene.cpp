@@ -820,7 +820,7 @@ private:
     }
     number("specular", bp.specular);
     number("shininess", bp.shininess);
-    md.specular = glm::clamp(bp.specular, 0.0f, 1.0f);
+    md.specular = glm::clamp(bp.specular, 0.0f, kMaxSpecular);
     md.shininess = glm::clamp(bp.shininess, 1.0f, 255.0f);
     return md;
   }

@@ -29,7 +29,9 @@
 //   image-based light a metal's colour would otherwise show nowhere. A metallic-roughness texture
 //   becomes a specular map of the same formula per texel, and the shininess comes from the mean
 //   roughness. Explicit terms in material extras ("specular", "shininess", "specularTexture")
-//   take precedence.
+//   take precedence; an explicit "specular" with a map scales the map, and may exceed 1 up to
+//   kMaxSpecular: a polished metal's lobe peaks at F0 (n + 8) / 8, about 8 for gold at n = 75
+//   (the museum's metals are written so; their maps hold specular / that scale).
 // - KHR_lights_punctual intensity (candela) is the renderer's intensity as it is, with attenuation
 //   (kLightCore, 0, 1): the lighting pass then computes illuminance in lux, I / d^2, times albedo,
 //   so an HDR value of 1 is a white surface lit with 1 lux. kLightCore (m^2) keeps the light
@@ -59,6 +61,8 @@ bool loadGltfScene(const std::filesystem::path& path, const GltfLoadOptions& opt
                    std::string& error);
 
 inline constexpr float kLightCore = 0.01f;
+// The largest specular intensity a material may ask for: F0 = 1 at the largest exponent, 255.
+inline constexpr float kMaxSpecular = (255.0f + 8.0f) / 8.0f;
 inline constexpr int kMaxJsonDepth = 64;
 
 struct BlinnPhong {

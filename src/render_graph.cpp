@@ -18,7 +18,7 @@ void RenderGraph::setFrameSize(int w, int h) {
 glm::ivec2 RenderGraph::resolve(const TexDesc& d) const {
   switch (d.rule) {
     case SizeRule::Full: return {width_, height_};
-    case SizeRule::Half: return {(width_ + 1) / 2, (height_ + 1) / 2};  // rounded up: every pixel has a texel
+    case SizeRule::Quarter: return {(width_ + 3) / 4, (height_ + 3) / 4};  // rounded up: every pixel has a texel
     case SizeRule::Fixed: return {d.width, d.height};
   }
   return {0, 0};

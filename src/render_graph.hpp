@@ -1,5 +1,5 @@
 // The frame-resources table: it owns every render target by name (GBuffer.Albedo, Lighting.HDR,
-// ...), sizes them from the frame (full, half or fixed), reallocates them when the frame size
+// ...), sizes them from the frame (full, quarter or fixed), reallocates them when the frame size
 // changes, and caches the framebuffer objects that bind them. Passes own programs and settings
 // only; they ask the graph for their targets and hand TexIds to the next pass.
 #pragma once
@@ -23,8 +23,9 @@ struct TexId {
   friend bool operator==(TexId, TexId) = default;
 };
 
-// Half rounds up, so the last row and column of an odd-sized frame have a texel of their own.
-enum class SizeRule { Full, Half, Fixed };
+// Quarter rounds up, so the last rows and columns of a frame whose size 4 does not divide have a
+// texel of their own.
+enum class SizeRule { Full, Quarter, Fixed };
 
 struct TexDesc {
   GLenum format = GL_RGBA8;

@@ -37,7 +37,7 @@ struct ImageData {
 struct MaterialData {
   std::string name;
   glm::vec4 baseColor{1.0f};  // linear RGBA; multiplies the albedo image
-  float specular = 0.04f;     // Blinn-Phong intensity, 0..1; multiplies the specular image
+  float specular = 0.04f;     // Blinn-Phong intensity, 0..kMaxSpecular; multiplies the specular image
   float shininess = 32.0f;    // Blinn-Phong exponent, 1..255
   int albedoImage = -1, normalImage = -1, specularImage = -1, heightImage = -1;  // into SceneData::images
   float normalScale = 1.0f;     // glTF normalTexture.scale: scales the map's x and y

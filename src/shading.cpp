@@ -63,9 +63,11 @@ std::array<float, 3> gaussianWeights5(float sigma) {
 
 float luminance(glm::vec3 c) { return glm::dot(c, glm::vec3(0.2126f, 0.7152f, 0.0722f)); }
 
-glm::vec3 brightPass(glm::vec3 c, float threshold) {
+glm::vec3 brightPass(glm::vec3 c, float threshold, float knee) {
   const float l = luminance(c);
-  return c * (std::max(l - threshold, 0.0f) / std::max(l, 1e-4f));
+  float soft = std::clamp(l - threshold + knee, 0.0f, 2.0f * knee);
+  soft = soft * soft / std::max(4.0f * knee, 1e-4f);
+  return c * (std::max(soft, l - threshold) / std::max(l, 1e-4f));
 }
 
 glm::vec3 tonemap(glm::vec3 x, Tonemap op) {

@@ -54,7 +54,8 @@ LightView fitShadowFrustum(const PointLight& light, std::span<const BoundingSphe
 std::array<float, 3> gaussianWeights5(float sigma);
 
 float luminance(glm::vec3 c);
-glm::vec3 brightPass(glm::vec3 c, float threshold);
+// The part of c above the threshold, hue kept, faded in over threshold -+ knee (color.glsl).
+glm::vec3 brightPass(glm::vec3 c, float threshold, float knee);
 
 enum class Tonemap { Linear = TONEMAP_LINEAR, Reinhard = TONEMAP_REINHARD, Aces = TONEMAP_ACES };
 glm::vec3 tonemap(glm::vec3 x, Tonemap op);

@@ -35,16 +35,15 @@
 // Post-processing inputs.
 #define TEX_SOURCE 0
 #define TEX_BLOOM 1
+// Bloom.* are this many times smaller than the frame on each side (SizeRule::Quarter): the bright
+// pass averages blocks of this size and the tonemap pass samples them back at this scale.
+#define BLOOM_DOWNSAMPLE 4
 
 // Overlay.
 #define ATTR_OVERLAY_POSITION 0
 #define ATTR_OVERLAY_UV 1
 #define ATTR_OVERLAY_COLOR 2
 #define TEX_OVERLAY_FONT 0
-
-// GBuffer.Specular's green channel holds shininess / SHININESS_SCALE in 8 bits, so every integer
-// exponent from 1 to 255 is stored exactly.
-#define SHININESS_SCALE 255.0
 
 // Which maps the geometry pass samples (GBufferPass sets the bits a material has and the effect
 // switches allow).

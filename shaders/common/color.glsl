@@ -2,10 +2,15 @@
 
 float luminance(vec3 c) { return dot(c, vec3(0.2126, 0.7152, 0.0722)); }
 
-// Keeps the part of the colour above the threshold, hue preserved: c * max(L - t, 0) / L.
-vec3 brightPass(vec3 c, float threshold) {
+// Keeps the part of the colour above the threshold, hue preserved: c * g(L) / L with a soft knee,
+// g(L) = max(L - t, (L - t + k)^2 / 4k) for L in t - k .. t + k, 0 below, L - t above: the glow
+// fades in over 2k of luminance with a continuous slope instead of switching on at t, so a
+// smooth gradient through t (the ceiling's hot spot) gets no visible ring. k = 0 is the hard cut.
+vec3 brightPass(vec3 c, float threshold, float knee) {
   float l = luminance(c);
-  return c * (max(l - threshold, 0.0) / max(l, 1e-4));
+  float soft = clamp(l - threshold + knee, 0.0, 2.0 * knee);
+  soft = soft * soft / max(4.0 * knee, 1e-4);
+  return c * (max(soft, l - threshold) / max(l, 1e-4));
 }
 
 vec3 tonemap(vec3 x, int op) {

@@ -85,5 +85,5 @@ void main() {
 #endif
   o_albedo = vec4(albedo, 1.0);
   o_normal = vec4(N, 0.0);
-  o_specular = vec4(specular, u_shininess / SHININESS_SCALE, 0.0, 0.0);
+  o_specular = vec4(specular, u_shininess, 0.0, 0.0);
 }

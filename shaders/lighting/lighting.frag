@@ -34,6 +34,6 @@ void main() {
   vec2 spec = texelFetch(t_specular, p, 0).rg;
 
   float shadow = shadowFactor(t_shadow, u_lightViewProj, P + N * u_normalOffset, u_shadowBias);
-  vec3 c = shadePoint(P, N, albedo, spec.r, max(spec.g * SHININESS_SCALE, 1.0), u_cameraPos, u_light, u_ambient, shadow);
+  vec3 c = shadePoint(P, N, albedo, spec.r, max(spec.g, 1.0), u_cameraPos, u_light, u_ambient, shadow);
   o_hdr = vec4(c, 1.0);
 }

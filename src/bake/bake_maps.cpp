@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "atlas.hpp"
+#include "gltf_scene.hpp"
 #include "raycast.hpp"
 
 namespace ew::bake {
@@ -47,6 +48,17 @@ bool nearestFacing(const RayScene& rays, const MeshData& hi, glm::vec3 P, glm::v
   return nearest <= r;
 }
 }  // namespace
+
+float specularScale(const std::vector<Material>& table, const std::string& where) {
+  float scale = 1.0f;
+  for (const Material& m : table) {
+    if (!(m.specular >= 0.0f && m.specular <= kMaxSpecular))
+      throw std::runtime_error(where + ": material '" + m.name + "' has specular " + std::to_string(m.specular) +
+                               ", outside 0 to " + std::to_string(kMaxSpecular));
+    scale = std::max(scale, m.specular);
+  }
+  return scale;
+}
 
 BakedMaps bakeMaps(const MeshData& low, const DetailSource& detail, int size, float reach, int threads) {
   BakedMaps out;

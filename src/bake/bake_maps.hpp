@@ -11,6 +11,7 @@
 // and how far below the reduced surface it lies, which darkens crevices and dulls their specular.
 // Texels outside every chart are filled from their neighbours so mip levels do not bleed black.
 #pragma once
+#include <string>
 #include <vector>
 
 #include "mesh.hpp"
@@ -48,6 +49,12 @@ struct BakedMaps {
 inline constexpr float kAtLimit = 0.99f;
 
 BakedMaps bakeMaps(const MeshData& low, const DetailSource& detail, int size, float reach, int threads);
+
+// The scale a model's specular map is stored at (the map holds intensity / scale): DXT1 holds
+// 0..1, and a polished metal's lobe peaks well above 1 (its recipe gives F0 (n + 8) / 8). The
+// largest of the materials' specular, at least 1, so a model without such a material keeps its
+// map as it was. A specular outside 0..kMaxSpecular is an error naming `where` and the material.
+float specularScale(const std::vector<Material>& table, const std::string& where);
 
 // Unit normal from the detailed surface and the reduced mesh's frame at the same point.
 glm::vec3 toTangentSpace(glm::vec3 n, glm::vec3 normal, glm::vec4 tangent);

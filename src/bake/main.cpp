@@ -111,6 +111,7 @@ int bakeModel(const std::filesystem::path& manifest, const std::filesystem::path
     throw std::runtime_error(manifest.string() + ": names neither a sculpt nor a ply");
   }
   const double detailSeconds = since(t0);
+  const float specularScale = ew::bake::specularScale(d.table, manifest.string());  // checks the recipe's values
 
   auto t = Clock::now();
   ew::bake::Reduction r = ew::bake::reduceMesh(d.mesh, triangles);
@@ -140,6 +141,10 @@ int bakeModel(const std::filesystem::path& manifest, const std::filesystem::path
   const ew::bake::BakedMaps maps = ew::bake::bakeMaps(atlas.mesh, src, texture, reach, threads);
   const double bakeSeconds = since(t);
 
+  // The map holds intensity / specularScale; the scene writes the scale into the material.
+  std::vector<float> specular = maps.specular;
+  for (float& s : specular) s /= specularScale;
+
   t = Clock::now();
   std::filesystem::create_directories(outDir);
   std::string error;
@@ -150,7 +155,7 @@ int bakeModel(const std::filesystem::path& manifest, const std::filesystem::path
   const ew::DdsImage normalMap = ew::bake::compressNormalMap(maps.normal, texture, threads, &mirrored);
   write(name + "_normal.dds", ew::encodeDds(normalMap));
   write(name + "_albedo.dds", ew::encodeDds(ew::bake::compressColour(maps.albedo, texture, true, threads)));
-  write(name + "_specular.dds", ew::encodeDds(ew::bake::compressGrey(maps.specular, texture, threads)));
+  write(name + "_specular.dds", ew::encodeDds(ew::bake::compressGrey(specular, texture, threads)));
   const double compressSeconds = since(t);
 
   t = Clock::now();
@@ -197,6 +202,7 @@ int bakeModel(const std::filesystem::path& manifest, const std::filesystem::path
       {"texture", texture},
       {"rays", maps.rays},
       {"shininess", std::round(shininess)},
+      {"specularScale", specularScale},
       {"search",
        {{"reach", reach},
         {"missed", maps.missed},

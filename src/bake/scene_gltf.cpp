@@ -170,9 +170,11 @@ void writeSceneGltf(const std::filesystem::path& layoutPath, const std::filesyst
     mat.pbrMetallicRoughness.metallicFactor = 0.0;
     mat.normalTexture.index = w.texture(name + "_normal.dds");
     // glTF has no slot for a Blinn-Phong specular map and exponent; the renderer finds them here.
-    // The exponent is the bake's (NAME.bake.json): the mean of the model's materials'.
+    // The exponent is the bake's (NAME.bake.json): the mean of the model's materials'; the
+    // intensity is the map times the bake's specularScale (metals peak above 1).
     const json figures = readJson(models / (name + ".bake.json"));
     mat.extras = tinygltf::Value(tinygltf::Value::Object{{"specularTexture", tinygltf::Value(w.texture(name + "_specular.dds"))},
+                                                         {"specular", tinygltf::Value(figures.value("specularScale", 1.0))},
                                                          {"shininess", tinygltf::Value(figures.value("shininess", 32.0))}});
     w.model.materials.push_back(mat);
     const int mesh = w.mesh(name, {w.primitive(f.mesh, static_cast<int>(w.model.materials.size() - 1), 1)});

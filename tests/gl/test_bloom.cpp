@@ -1,5 +1,7 @@
-// The bloom chain against a CPU version of each step: 2x2 mean + threshold, then the 5-tap
-// Gaussian along x, then along y, with edge clamping; at an even and an odd frame size.
+// The bloom chain against a CPU version of each step: the 4x4 block mean (over the pixels a
+// block holds where the frame's size is no multiple of 4) + the soft-knee bright pass, then the
+// 5-tap Gaussian along x, then along y, with edge clamping; at a size 4 divides and at two it
+// does not (remainders 3 and 1, 2 and 2).
 #include <random>
 
 #include "bloom.hpp"
@@ -63,23 +65,31 @@ TEST_P(Bloom, EachStepMatchesTheCpu) {
 
   BloomPass pass;
   pass.settings.threshold = 1.0f;
+  pass.settings.knee = 0.4f;
   pass.settings.sigma = 1.3f;
   const BloomOut out = pass.add(graph, hdr);
-  const int hw = (W + 1) / 2, hh = (H + 1) / 2;
+  const int hw = (W + 3) / 4, hh = (H + 3) / 4;  // rounded up: the last pixels have a texel too
   ASSERT_EQ(graph.size(out.bright), glm::ivec2(hw, hh));
 
   Rgb bright{hw, hh, std::vector<glm::vec3>(static_cast<size_t>(hw) * hh)};
+  int dark = 0, inKnee = 0, above = 0;
   for (int y = 0; y < hh; ++y)
     for (int x = 0; x < hw; ++x) {
-      const glm::vec3 mean = (input.clamped(2 * x, 2 * y) + input.clamped(2 * x + 1, 2 * y) +
-                              input.clamped(2 * x, 2 * y + 1) + input.clamped(2 * x + 1, 2 * y + 1)) * 0.25f;
-      bright.at(x, y) = brightPass(mean, 1.0f);
+      glm::vec3 sum(0.0f);
+      int n = 0;
+      for (int j = 4 * y; j < std::min(4 * y + 4, H); ++j)
+        for (int i = 4 * x; i < std::min(4 * x + 4, W); ++i) sum += input.clamped(i, j), ++n;
+      const glm::vec3 mean = sum / float(n);
+      const float l = luminance(mean);
+      bright.at(x, y) = brightPass(mean, 1.0f, 0.4f);
+      dark += l <= 0.6f, inKnee += l > 0.6f && l < 1.4f, above += l >= 1.4f;
     }
   const Rgb gpuBright = fromRGBA(graph.readRGBA(out.bright), hw, hh);
   expectNear(gpuBright, bright, "Bloom.Bright");
-  int dark = 0;
-  for (const auto& p : bright.px) dark += p == glm::vec3(0.0f);
+  // The input is made so the block means fall on all three parts of the curve.
   EXPECT_GT(dark, 0) << "the threshold should remove some texels";
+  EXPECT_GT(inKnee, 0) << "some texels should fall in the knee";
+  EXPECT_GT(above, 0) << "some texels should be above the knee";
 
   // Each blur step from the GPU's own input, so the half-float rounding does not accumulate.
   const auto wt = gaussianWeights5(1.3f);
@@ -100,7 +110,7 @@ TEST_P(Bloom, EachStepMatchesTheCpu) {
     for (int c = 0; c < 3; ++c) EXPECT_TRUE(test::near(gpuV.px[i][c], full.px[i][c], 3e-3f, 3e-4f)) << "5x5 at " << i;
 }
 
-INSTANTIATE_TEST_SUITE_P(Sizes, Bloom, ::testing::Values(std::pair{32, 24}, std::pair{31, 17}));
+INSTANTIATE_TEST_SUITE_P(Sizes, Bloom, ::testing::Values(std::pair{32, 24}, std::pair{31, 17}, std::pair{30, 18}));
 
 }  // namespace
 }  // namespace ew

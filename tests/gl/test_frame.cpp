@@ -88,6 +88,15 @@ bool oneOfTheNearestSteps(float stored, float v, int bits) {
   return std::abs(stored - unormStep(v, bits, 0)) < 1e-6f || std::abs(stored - unormStep(v, bits, 1)) < 1e-6f;
 }
 float half(float v) { return glm::unpackHalf1x16(glm::packHalf1x16(v)); }
+// The half float just below (up = 0) or above (up = 1) a positive v, and GL's rule for storing v
+// in one: either of the two.
+float halfStep(float v, int up) {
+  uint16_t h = glm::packHalf1x16(v);
+  const float f = glm::unpackHalf1x16(h);
+  if (up ? f < v : f > v) h = static_cast<uint16_t>(up ? h + 1 : h - 1);
+  return glm::unpackHalf1x16(h);
+}
+bool oneOfTheNearestHalves(float stored, float v) { return stored == halfStep(v, 0) || stored == halfStep(v, 1); }
 
 // The G-buffer at chosen pixels against the CPU ray cast: albedo (with the checker), the
 // interpolated normal, specular and shininess, window depth, each within its format's step.
@@ -109,8 +118,8 @@ TEST_F(Frame, GeometryPassMatchesACpuRayCast) {
         ASSERT_TRUE(oneOfTheNearestSteps(albedo[i * 4 + c], a[c], 10)) << "albedo " << albedo[i * 4 + c] << " for " << a[c] << " at " << px.x << "," << px.y;
         ASSERT_NEAR(normal[i * 4 + c], h.normal[c], 1e-3f) << "normal at " << px.x << "," << px.y;
       }
-      ASSERT_TRUE(oneOfTheNearestSteps(spec[i * 4], m.specular, 8)) << "specular at " << px.x << "," << px.y;
-      ASSERT_TRUE(oneOfTheNearestSteps(spec[i * 4 + 1], m.shininess / float(SHININESS_SCALE), 8)) << "shininess at " << px.x << "," << px.y;
+      ASSERT_TRUE(oneOfTheNearestHalves(spec[i * 4], m.specular)) << "specular at " << px.x << "," << px.y;
+      ASSERT_TRUE(oneOfTheNearestHalves(spec[i * 4 + 1], m.shininess)) << "shininess at " << px.x << "," << px.y;
       ASSERT_NEAR(depth[i], clip.z / clip.w * 0.5f + 0.5f, 2e-6f) << "depth at " << px.x << "," << px.y;
       items.insert(h.item);
       ++checked;
@@ -135,7 +144,7 @@ TEST_F(Frame, LitAndShadowedWhereTheGeometrySays) {
       if (shadow < 0.0f) continue;
       const size_t i = static_cast<size_t>(px.y) * W + px.x;
       const Material& m = reference.material(h);
-      // As stored: albedo in 10 bits, the normal in half floats, specular terms in 8 bits. GL lets
+      // As stored: albedo in 10 bits, the normal and the specular terms in half floats. GL lets
       // the conversion to a normalised integer take either of the two nearest steps (llvmpipe
       // truncates), so the expected value is the range between the two.
       glm::vec3 n;
@@ -144,8 +153,8 @@ TEST_F(Frame, LitAndShadowedWhereTheGeometrySays) {
       for (int side = 0; side < 2; ++side) {
         glm::vec3 a = reference.albedo(h);
         for (int c = 0; c < 3; ++c) a[c] = unormStep(a[c], 10, side);  // a higher shininess lowers the term
-        range[side] = shadePoint(h.position, glm::normalize(n), a, unormStep(m.specular, 8, side),
-                                 std::max(unormStep(m.shininess / float(SHININESS_SCALE), 8, 1 - side) * float(SHININESS_SCALE), 1.0f), f.cameraPos,
+        range[side] = shadePoint(h.position, glm::normalize(n), a, halfStep(m.specular, side),
+                                 std::max(halfStep(m.shininess, 1 - side), 1.0f), f.cameraPos,
                                  f.light, f.ambient, shadow);
       }
       for (int c = 0; c < 3; ++c) {
@@ -211,7 +220,7 @@ TEST_F(Frame, ShadowLookupMatchesTheCpuPcf) {
       }
       if (ambiguous) continue;
       const glm::vec3 expected = shadePoint(P, N, glm::vec3(albedo[i * 4], albedo[i * 4 + 1], albedo[i * 4 + 2]), spec[i * 4],
-                                            std::max(spec[i * 4 + 1] * float(SHININESS_SCALE), 1.0f), f.cameraPos, f.light, f.ambient, shadow);
+                                            std::max(spec[i * 4 + 1], 1.0f), f.cameraPos, f.light, f.ambient, shadow);
       for (int ch = 0; ch < 3; ++ch)
         ASSERT_TRUE(test::near(hdr[i * 4 + ch], expected[ch], 2e-3f, 1e-4f)) << "pixel " << x << "," << y << " (CPU PCF " << shadow << ")";
       ++checked;
@@ -337,7 +346,7 @@ TEST_F(Frame, MatchesTheGoldenImage) {
 }
 
 TEST_F(Frame, SurvivesEverySize) {
-  const glm::ivec2 sizes[] = {{W, H}, {0, 0}, {1, 1}, {317, 179}, {0, 50}, {50, 0}, {2, 3}, {W, H}};
+  const glm::ivec2 sizes[] = {{W, H}, {0, 0}, {1, 1}, {317, 179}, {318, 178}, {0, 50}, {50, 0}, {2, 3}, {W, H}};
   for (const glm::ivec2 s : sizes) {
     const TexId ldr = renderer.render(scene, scene.camera, s.x, s.y, nullptr);
     EXPECT_EQ(gl::drainErrors("resize"), 0) << s.x << "x" << s.y;
@@ -349,7 +358,7 @@ TEST_F(Frame, SurvivesEverySize) {
     RenderGraph& g = renderer.graph;
     EXPECT_EQ(g.size(ldr), s);
     EXPECT_EQ(g.size(g.find("GBuffer.Depth")), s);
-    EXPECT_EQ(g.size(g.find("Bloom.BlurV")), (s + 1) / 2);
+    EXPECT_EQ(g.size(g.find("Bloom.BlurV")), (s + 3) / 4);  // rounded up
     EXPECT_EQ(g.size(g.find("Shadow.Depth")), glm::ivec2(2048));
   }
 }

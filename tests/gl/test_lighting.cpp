@@ -31,7 +31,8 @@ protected:
       // Normals mostly facing the camera and the light, some away from the light.
       glm::vec3 n = glm::normalize(glm::vec3(u(rng) - 0.5f, u(rng) * 1.5f - 0.3f, u(rng) - 0.5f));
       normal[i * 4 + 0] = n.x, normal[i * 4 + 1] = n.y, normal[i * 4 + 2] = n.z;
-      spec[i * 4 + 0] = u(rng), spec[i * 4 + 1] = 0.05f + 0.5f * u(rng);
+      // Intensity up to 8, as a polished metal's (F0 (n + 8) / 8); exponents 12.75 to 140.
+      spec[i * 4 + 0] = 8.0f * u(rng), spec[i * 4 + 1] = 12.75f + 127.5f * u(rng);
       depth[i] = 0.93f + 0.055f * u(rng);  // 2.7 m to 10 m from the camera
     }
     graph.upload(g.albedo, albedo);
@@ -79,7 +80,7 @@ protected:
     const glm::vec3 P = position(x, y);
     const glm::vec3 N = glm::normalize(glm::vec3(normal[i * 4], normal[i * 4 + 1], normal[i * 4 + 2]));
     const glm::vec3 A(albedo[i * 4], albedo[i * 4 + 1], albedo[i * 4 + 2]);
-    return shadePoint(P, N, A, spec[i * 4], std::max(spec[i * 4 + 1] * float(SHININESS_SCALE), 1.0f), frame.cameraPos, frame.light,
+    return shadePoint(P, N, A, spec[i * 4], std::max(spec[i * 4 + 1], 1.0f), frame.cameraPos, frame.light,
                       frame.ambient, shadow);
   }
 
@@ -157,7 +158,7 @@ TEST_F(LightingHand, MatchesTheHandComputedValues) {
   const glm::vec4 clip = frame.viewProj * glm::vec4(k.P, 1.0f);
   graph.upload(g.albedo, {k.albedo.x, k.albedo.y, k.albedo.z, 1.0f});
   graph.upload(g.normal, {k.N.x, k.N.y, k.N.z, 0.0f});
-  graph.upload(g.specular, {k.specular, k.shininess / float(SHININESS_SCALE), 0.0f, 0.0f});
+  graph.upload(g.specular, {k.specular, k.shininess, 0.0f, 0.0f});
   graph.upload(g.depth, {clip.z / clip.w * 0.5f + 0.5f});
   for (const auto& [map, expected] : {std::pair{1.0f, k.lit}, std::pair{0.0f, k.ambient * k.albedo}}) {
     const TexId shadow = graph.texture("Shadow.Depth", {GL_DEPTH_COMPONENT32F, SizeRule::Fixed, 4, 4});

@@ -146,17 +146,22 @@ TEST_F(Materials, NormalMapOnAMirroredInstance) {
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(at(normal, W / 2, H / 2)[c], expected[c], 2e-3f);
 }
 
+// Also for a metal's intensity above 1 (the museum's gold: 8.1), which GBuffer.Specular's half
+// floats hold unclamped, with the exponent exact.
 TEST_F(Materials, SpecularMapScalesTheSpecularTerm) {
   const GpuTexture map(constantImage({128, 128, 128, 255}), "Test.Specular");
   Material m;
-  m.specular = 0.8f;
   m.specularMap = &map;
-  for (const bool on : {true, false}) {
-    pass.settings.specularMapping = on;
-    render(floorQuad(), glm::mat4(1.0f), m, {0, 0, 0}, {0, 1, 0.1f}, 2.0f);
-    const float expected = on ? 0.8f * 128.0f / 255.0f : 0.8f;
-    EXPECT_NEAR(at(spec, W / 2, H / 2).x, expected, 1.01f / 255.0f) << (on ? "with" : "without") << " the map";
-  }
+  m.shininess = 75.0f;
+  for (const float intensity : {0.8f, 8.1f})
+    for (const bool on : {true, false}) {
+      m.specular = intensity;
+      pass.settings.specularMapping = on;
+      render(floorQuad(), glm::mat4(1.0f), m, {0, 0, 0}, {0, 1, 0.1f}, 2.0f);
+      const float expected = on ? intensity * 128.0f / 255.0f : intensity;
+      EXPECT_NEAR(at(spec, W / 2, H / 2).x, expected, 1e-3f * expected) << intensity << (on ? " with" : " without") << " the map";
+      EXPECT_EQ(at(spec, W / 2, H / 2).y, 75.0f);
+    }
 }
 
 // Colour maps are sRGB-encoded and decoded by the sampler. llvmpipe's decode approximates the

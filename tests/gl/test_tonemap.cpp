@@ -15,14 +15,14 @@ TEST_P(TonemapTest, RampMatchesTheCpuCurve) {
   RenderGraph graph(gl::Profiler::Mode::CpuSync);
   graph.setFrameSize(W, H);
   const TexId hdr = graph.texture("Lighting.HDR", {GL_RGBA32F, SizeRule::Full});
-  const TexId bloom = graph.texture("Bloom.BlurV", {GL_RGBA32F, SizeRule::Half});
+  const TexId bloom = graph.texture("Bloom.BlurV", {GL_RGBA32F, SizeRule::Quarter});
   std::vector<float> ramp(W * H * 4);
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x)
       for (int c = 0; c < 3; ++c) ramp[(y * W + x) * 4 + c] = 6.0f * float(x) / (W - 1) * (1.0f - 0.3f * c);
   graph.upload(hdr, ramp);
   const float bloomValue = 0.25f;  // a constant, so bilinear upsampling returns it exactly
-  graph.upload(bloom, std::vector<float>(size_t(W + 1) / 2 * ((H + 1) / 2) * 4, bloomValue));
+  graph.upload(bloom, std::vector<float>(size_t(graph.size(bloom).x) * graph.size(bloom).y * 4, bloomValue));
 
   TonemapPass pass;
   pass.settings.op = GetParam();
@@ -44,8 +44,8 @@ TEST_P(TonemapTest, RampMatchesTheCpuCurve) {
 }
 
 // The composite with a bloom texture that varies texel to texel: each pixel must get the bloom
-// texture sampled bilinearly at its own centre, (p + 0.5) / 2 in half-size texels, clamped at the
-// edges; at an even and an odd size (where the half size rounds up).
+// texture sampled bilinearly at its own centre, (p + 0.5) / 4 in quarter-size texels, clamped at
+// the edges; at a size 4 divides and at one it does not (where the quarter size rounds up).
 class BloomComposite : public test::GlTest, public ::testing::WithParamInterface<std::pair<int, int>> {};
 
 TEST_P(BloomComposite, MatchesACpuBilinearUpsample) {
@@ -53,9 +53,9 @@ TEST_P(BloomComposite, MatchesACpuBilinearUpsample) {
   RenderGraph graph(gl::Profiler::Mode::CpuSync);
   graph.setFrameSize(W, H);
   const TexId hdr = graph.texture("Lighting.HDR", {GL_RGBA32F, SizeRule::Full});
-  const TexId bloom = graph.texture("Bloom.BlurV", {GL_RGBA32F, SizeRule::Half});
+  const TexId bloom = graph.texture("Bloom.BlurV", {GL_RGBA32F, SizeRule::Quarter});
   const glm::ivec2 hs = graph.size(bloom);
-  ASSERT_EQ(hs, glm::ivec2((W + 1) / 2, (H + 1) / 2));
+  ASSERT_EQ(hs, glm::ivec2((W + 3) / 4, (H + 3) / 4));
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
   std::vector<float> hdrData(size_t(W) * H * 4, 1.0f), bloomData(size_t(hs.x) * hs.y * 4, 1.0f);
@@ -80,7 +80,7 @@ TEST_P(BloomComposite, MatchesACpuBilinearUpsample) {
   int checked = 0;
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
-      const glm::vec2 t = (glm::vec2(x, y) + 0.5f) / 2.0f - 0.5f;  // in texel-centre coordinates
+      const glm::vec2 t = (glm::vec2(x, y) + 0.5f) / 4.0f - 0.5f;  // in texel-centre coordinates
       const glm::ivec2 i0(glm::floor(t));
       const glm::vec2 f = t - glm::floor(t);
       for (int c = 0; c < 3; ++c) {

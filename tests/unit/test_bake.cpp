@@ -557,6 +557,23 @@ TEST(Textures, FullMipChainsThatRoundTrip) {
   EXPECT_GT(decodeNormal(px.data()).z, 0.9999f);
 }
 
+// The map's scale is the largest specular when a material asks for more than 1 (a metal), else 1
+// (the map as it was); values outside 0..kMaxSpecular are refused, naming the file and material.
+TEST(Textures, SpecularScaleHoldsTheLargestMaterial) {
+  const auto mat = [](const char* name, float specular) { return Material{name, glm::vec3(0.5f), specular, 32.0f}; };
+  EXPECT_EQ(specularScale({mat("stone", 0.55f), mat("gold", 8.1f)}, "a.json"), 8.1f);
+  EXPECT_EQ(specularScale({mat("skin", 0.25f), mat("eye", 1.0f)}, "a.json"), 1.0f);
+  EXPECT_EQ(specularScale({mat("plaster", 0.06f)}, "a.json"), 1.0f);
+  for (float bad : {-0.1f, 40.0f, std::numeric_limits<float>::quiet_NaN()}) {
+    try {
+      specularScale({mat("stone", 0.5f), mat("gold", bad)}, "a.json");
+      ADD_FAILURE() << "specular " << bad << " accepted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("a.json: material 'gold' has specular ", 0), 0u) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ew::bake
 
@@ -598,6 +615,7 @@ TEST(RoomMaterials, TileSeamlesslyWithJointsBelowTheFaces) {
 #ifdef EDELWEISS_ASSET_DIR
 #include <filesystem>
 
+#include "json_file.hpp"
 #include "mesh_format.hpp"
 
 namespace ew::bake {
@@ -628,6 +646,30 @@ TEST(BakedAssets, LoadWithTheRuntimeLoaders) {
       EXPECT_EQ(img.width, 1024);
       EXPECT_EQ(img.levels, 11);
     }
+}
+
+// The Anubis map times the bake's scale gives back the recipe's intensities: its stone (most of
+// the statue, so the median texel) at most the stone's specular, which crevices only lower, and
+// its gold above 1 and at most the gold's, within one DXT1 step. A map left unscaled (clamped to
+// 1) or scaled twice fails.
+TEST(BakedAssets, SpecularMapTimesItsScaleGivesTheRecipe) {
+  const std::filesystem::path dir = EDELWEISS_ASSET_DIR;
+  const nlohmann::json recipe = readJson(std::filesystem::path(EDELWEISS_SOURCE_DIR) / "assets/sculpts/anubis.json");
+  const float stone = recipe["materials"]["stone"]["specular"], gold = recipe["materials"]["gold"]["specular"];
+  const float scale = readJson(dir / "anubis.bake.json")["specularScale"];
+  EXPECT_EQ(scale, gold);
+  DdsImage img;
+  std::string error;
+  ASSERT_TRUE(loadDdsFile(dir / "anubis_specular.dds", img, error)) << error;
+  const std::vector<uint8_t> px = decompressLevel(img, 0);
+  std::vector<uint8_t> red;
+  for (size_t i = 0; i < px.size(); i += 4) red.push_back(px[i]);
+  std::nth_element(red.begin(), red.begin() + red.size() / 2, red.end());
+  const float step = scale / 31.0f;  // DXT1's red endpoints have 5 bits
+  EXPECT_LE(red[red.size() / 2] / 255.0f * scale, stone + step);
+  const float brightest = *std::max_element(red.begin(), red.end()) / 255.0f * scale;
+  EXPECT_GT(brightest, 1.0f);
+  EXPECT_LE(brightest, gold + step);
 }
 
 }  // namespace

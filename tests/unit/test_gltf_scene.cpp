@@ -631,6 +631,11 @@ TEST_F(Gltf, MaterialExtrasCarryBlinnPhongTermsAndMaps) {
   EXPECT_EQ(b.specularImage, a.specularImage) << "one image, loaded once";
   EXPECT_EQ(b.heightImage, -1);
   EXPECT_EQ(s.images.size(), 2u);
+  // A metal's intensity (F0 (n + 8) / 8) above 1 is kept, up to the largest any exponent allows.
+  d.j["materials"][0]["extras"]["specular"] = 8.1;
+  EXPECT_EQ(load(d.write(dir)).materials[0].specular, 8.1f);
+  d.j["materials"][0]["extras"]["specular"] = 100;
+  EXPECT_EQ(load(d.write(dir)).materials[0].specular, kMaxSpecular);
   d.j["materials"][1]["extras"]["specularTexture"] = 9;
   EXPECT_HAS(loadError(d.write(dir)), "material 1 extras.specularTexture names texture 9, which does not exist");
   d.j["materials"][1]["extras"]["specularTexture"] = "spec.png";
@@ -927,8 +932,8 @@ TEST(Museum, LoadsFromEwmeshAndFromTheGltfBuffersAlike) {
     EXPECT_EQ(s->meshes.size(), 5u);
     ASSERT_EQ(s->lights.size(), 1u);
     EXPECT_EQ(s->lights[0].position, glm::vec3(0, 4.5f, 0));
-    EXPECT_EQ(s->lights[0].attenuation, glm::vec3(1, 0.09f, 0.04f));  // as assets/scene.json says
-    EXPECT_EQ(s->lights[0].intensity, 3.5f);
+    EXPECT_EQ(s->lights[0].attenuation, glm::vec3(0.01f, 0, 1));  // as assets/scene.json says
+    EXPECT_EQ(s->lights[0].intensity, 50.0f);
     EXPECT_EQ(s->ambient, glm::vec3(0.07f, 0.065f, 0.06f));
     for (const MeshGroupData& g : s->meshes) EXPECT_EQ(g.roomShell, g.name == "room") << g.name;
     EXPECT_EQ(s->lights[0].color, glm::vec3(1.0f, 0.93f, 0.82f));
@@ -943,7 +948,8 @@ TEST(Museum, LoadsFromEwmeshAndFromTheGltfBuffersAlike) {
       EXPECT_EQ(m.heightImage >= 0, room) << m.name;
       EXPECT_EQ(m.parallaxDepth > 0, room) << m.name;
       EXPECT_TRUE(m.normalIsDxt5nm) << m.name;
-      EXPECT_EQ(m.specular, 1.0f) << m.name;
+      // The maps hold intensity / the bake's scale: the recipes' metals, gold and bronze, peak above 1.
+      EXPECT_EQ(m.specular, m.name == "anubis" ? 8.1f : m.name == "dragon" ? 6.3f : 1.0f) << m.name;
       const ImageData& albedo = s->images[static_cast<size_t>(m.albedoImage)];
       EXPECT_TRUE(albedo.srgb);
       ASSERT_TRUE(albedo.dds) << m.name;

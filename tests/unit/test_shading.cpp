@@ -118,13 +118,28 @@ TEST(Gaussian, WeightsAreNormalisedAndFollowTheBell) {
 }
 
 TEST(BrightPass, KeepsOnlyWhatIsAboveTheThresholdWithItsHue) {
-  EXPECT_EQ(brightPass({0.5f, 0.5f, 0.5f}, 1.0f), glm::vec3(0.0f));
-  const glm::vec3 c{4.0f, 2.0f, 1.0f};
-  const glm::vec3 b = brightPass(c, 1.0f);
-  const float l = luminance(c);
-  EXPECT_NEAR(luminance(b), l - 1.0f, 1e-5f);
-  EXPECT_NEAR(b.x / b.y, 2.0f, 1e-5f);
-  EXPECT_NEAR(b.y / b.z, 2.0f, 1e-5f);
+  for (float knee : {0.0f, 0.5f}) {
+    EXPECT_EQ(brightPass({0.45f, 0.45f, 0.45f}, 1.0f, knee), glm::vec3(0.0f));
+    const glm::vec3 c{4.0f, 2.0f, 1.0f};  // luminance 2.4, above the knee
+    const glm::vec3 b = brightPass(c, 1.0f, knee);
+    EXPECT_NEAR(luminance(b), luminance(c) - 1.0f, 1e-5f);
+    EXPECT_NEAR(b.x / b.y, 2.0f, 1e-5f);
+    EXPECT_NEAR(b.y / b.z, 2.0f, 1e-5f);
+  }
+}
+
+// Grey of luminance l (the weights sum to 1), threshold 1, knee 0.5: 0 up to 0.5, then
+// (l - 0.5)^2 / 2, then l - 1 from 1.5, where value and slope (1) meet.
+TEST(BrightPass, TheKneeFadesInWithAContinuousSlope) {
+  const auto out = [](float l) { return luminance(brightPass(glm::vec3(l), 1.0f, 0.5f)); };
+  EXPECT_NEAR(out(0.5f), 0.0f, 1e-7f);
+  EXPECT_NEAR(out(0.75f), 0.0625f / 2.0f, 1e-6f);
+  EXPECT_NEAR(out(1.0f), 0.125f, 1e-6f);
+  EXPECT_NEAR(out(1.5f), 0.5f, 1e-6f);
+  EXPECT_NEAR(out(3.0f), 2.0f, 1e-5f);
+  const float e = 1e-3f;
+  EXPECT_NEAR((out(1.5f + e) - out(1.5f - e)) / (2 * e), 1.0f, 2e-3f);
+  EXPECT_NEAR(luminance(brightPass(glm::vec3(0.75f), 1.0f, 0.0f)), 0.0f, 1e-7f) << "no knee: the hard cut";
 }
 
 TEST(Tonemap, CurvesHitKnownValues) {
