@@ -109,13 +109,17 @@ void Ui::layout(const UiInfo& info, int width, int height, float dt) {
   }
 
   if (!info.label.empty() && info.labelAlpha > 0.0f) {
+    // 1.6 times the text size, less where the label would not fit in 90% of a small frame. The
+    // window's size is set here, not auto-fitted: auto-fit lags a frame behind a new font scale,
+    // which clipped the label of a single rendered frame (the sheet's).
+    const ImVec2 text = ImGui::CalcTextSize(info.label.c_str()), pad = ImGui::GetStyle().WindowPadding;
+    const float scale = std::min(1.6f, 0.9f * io.DisplaySize.x / std::max(text.x + 2.0f * pad.x, 1.0f));
     ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f, io.DisplaySize.y * 0.95f), 0, ImVec2(0.5f, 1.0f));
+    ImGui::SetNextWindowSize(ImVec2(text.x * scale + 2.0f * pad.x, text.y * scale + 2.0f * pad.y));
     ImGui::SetNextWindowBgAlpha(0.45f * info.labelAlpha);
     ImGui::PushStyleVar(ImGuiStyleVar_Alpha, info.labelAlpha);
     if (ImGui::Begin("Label", nullptr, fixed)) {
-      // 1.6 times the text size, less where the label would not fit in 90% of a small frame.
-      const float width = ImGui::CalcTextSize(info.label.c_str()).x + 2.0f * ImGui::GetStyle().WindowPadding.x;
-      ImGui::SetWindowFontScale(std::min(1.6f, 0.9f * io.DisplaySize.x / std::max(width, 1.0f)));
+      ImGui::SetWindowFontScale(scale);
       ImGui::TextUnformatted(info.label.c_str());
     }
     ImGui::End();

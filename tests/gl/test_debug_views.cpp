@@ -129,7 +129,7 @@ TEST_F(DebugViews, TheListComesFromTheGraphAndTheChannelTable) {
   std::vector<std::string> sorted = expected;
   std::sort(sorted.begin(), sorted.end());
   EXPECT_EQ(names, sorted);
-  graph.texture("Test.Extra", {GL_RGBA16F, SizeRule::Half});
+  graph.texture("Test.Extra", {GL_RGBA16F, SizeRule::Quarter});
   graph.texture("Overlay.LDR", {GL_RGBA8, SizeRule::Full});  // drawn after the views: left out
   const std::vector<ViewSpec> more = listViews(graph);
   EXPECT_EQ(more.size(), expected.size() + 2);
@@ -280,7 +280,7 @@ TEST_F(DebugViews, ProbeReportsTheBuffersAndTheLightingPassesShadowLookup) {
         ASSERT_EQ(j["shadow"]["storedDepth"].get<float>(), map[static_cast<size_t>(t.y) * S + t.x]);
       }
       const glm::vec3 lit = shadePoint(P, N, glm::vec3(albedo[i * 4], albedo[i * 4 + 1], albedo[i * 4 + 2]), spec[i * 4],
-                                       std::max(spec[i * 4 + 1] * float(SHININESS_SCALE), 1.0f), frame.cameraPos, frame.light,
+                                       std::max(spec[i * 4 + 1], 1.0f), frame.cameraPos, frame.light,
                                        frame.ambient, pcf);
       for (int c = 0; c < 3; ++c) ASSERT_TRUE(test::near(hdrValues[i * 4 + c], lit[c], 2e-3f, 1e-4f)) << x << "," << y << " pcf " << pcf;
     }
