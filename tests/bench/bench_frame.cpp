@@ -1,14 +1,16 @@
 // Frame and per-pass times, headless, with Google Benchmark. Not a test.
 //   build/release/tests/edelweiss_bench --benchmark_format=json
 // The test room and the baked museum (when this build baked it), each at 1280x720 and 320x180;
-// the museum's shadow pass with the static casters cached and drawn every frame; the museum's
-// whole load (files, decode, upload) with the meshes from .ewmesh and from the glTF's buffers.
+// the museum's shadow pass with the static casters cached and drawn every frame; the museum at
+// 1280x720 with each effect switched off in turn (what each costs); the museum's whole load (files, decode, upload) with the meshes from .ewmesh and from the glTF's buffers.
 // Per-pass times come from the renderer's profiler: glFinish + CPU clock on a software
 // rasteriser, GL timestamp queries on a GPU (see src/gl/profiler.hpp).
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
+#include <iterator>
 #include <memory>
+#include <string>
 
 #include "gl/context.hpp"
 #include "gltf_scene.hpp"
@@ -57,8 +59,9 @@ World& world() {
 }
 
 // Renders frames at range(0) x range(1); range(2): 0 the test room, 1 the museum; range(3): 1 to
-// cache the static shadow casters (the default), 0 to draw them all every frame. The animation's
-// clock advances a frame at 30 fps each time, so the raptor moves as in the tour.
+// cache the static shadow casters (the default), 0 to draw them all every frame; range(4): an
+// index into kEffectNames to switch off, -1 for none. The animation's clock advances a frame at
+// 30 fps each time, so the raptor moves as in the tour.
 void frame(benchmark::State& state) {
   World& w = world();
   ew::Scene* scene = state.range(2) ? w.museum.get() : w.room.get();
@@ -69,6 +72,12 @@ void frame(benchmark::State& state) {
   const int width = static_cast<int>(state.range(0)), height = static_cast<int>(state.range(1));
   ew::Renderer& r = *w.renderer;
   r.shadow.settings.cacheStatic = state.range(3) != 0;
+  r.effects = {};
+  if (state.range(4) >= 0) {
+    const char* off = ew::kEffectNames[state.range(4)];
+    ew::setEffect(r.effects, off, false);
+    state.SetLabel(std::string(off) + " off");
+  }
   auto& profiler = r.graph.profiler();
   double t = 0;
   r.render(*scene, scene->camera, width, height, nullptr, t);  // allocate and warm up
@@ -85,17 +94,17 @@ void frame(benchmark::State& state) {
   state.counters["drawn"] = static_cast<double>(r.gbuffer.stats().drawn);
   state.counters["draw_calls"] = static_cast<double>(r.gbuffer.stats().drawCalls);
   r.shadow.settings.cacheStatic = true;
+  r.effects = {};
 }
 
-BENCHMARK(frame)
-    ->ArgNames({"w", "h", "museum", "cache"})
-    ->Args({1280, 720, 0, 1})
-    ->Args({320, 180, 0, 1})
-    ->Args({1280, 720, 1, 1})
-    ->Args({320, 180, 1, 1})
-    ->Args({1280, 720, 1, 0})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+void frameArgs(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"w", "h", "museum", "cache", "off"});
+  b->Args({1280, 720, 0, 1, -1})->Args({320, 180, 0, 1, -1});
+  b->Args({1280, 720, 1, 1, -1})->Args({320, 180, 1, 1, -1})->Args({1280, 720, 1, 0, -1});
+  for (int e = 0; e < static_cast<int>(std::size(ew::kEffectNames)); ++e) b->Args({1280, 720, 1, 1, e});
+}
+
+BENCHMARK(frame)->Apply(frameArgs)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The museum from disk to the GPU: range(0) 1 for the meshes from .ewmesh, 0 from the glTF buffers.
 void museumLoad(benchmark::State& state) {
