@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstring>
 #include <stdexcept>
 
 #include "common/bindings.h"
@@ -41,10 +42,12 @@ const char* parallaxModeName(ParallaxMode m) {
 }
 
 GBufferPass::GBufferPass()
-    : sampler_(gl::createSampler("GBuffer.MaterialSampler")),
-      heightSampler_(gl::createSampler("GBuffer.HeightSampler")),
+    : anisotropicSampler_(gl::createSampler("GBuffer.AnisotropicSampler")),
+      trilinearSampler_(gl::createSampler("GBuffer.TrilinearSampler")),
       maxAnisotropy_(maxAnisotropy()) {
-  for (const GLuint s : {sampler_.id(), heightSampler_.id()}) {
+  const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  settings.anisotropicModels = !(renderer && std::strstr(renderer, "llvmpipe"));
+  for (const GLuint s : {anisotropicSampler_.id(), trilinearSampler_.id()}) {
     glSamplerParameteri(s, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
     glSamplerParameteri(s, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glSamplerParameteri(s, GL_TEXTURE_WRAP_S, GL_REPEAT);
@@ -133,10 +136,12 @@ GBufferOut GBufferPass::add(RenderGraph& graph, const FrameInputs& frame, std::s
   glEnable(GL_CULL_FACE);
   glCullFace(GL_BACK);
   if (maxAnisotropy_ > 1.0f)
-    glSamplerParameterf(sampler_.id(), GL_TEXTURE_MAX_ANISOTROPY, std::clamp(settings.anisotropy, 1.0f, maxAnisotropy_));
-  for (GLuint unit : {TEX_MATERIAL_ALBEDO, TEX_MATERIAL_NORMAL, TEX_MATERIAL_SPECULAR}) glBindSampler(unit, sampler_.id());
-  glBindSampler(TEX_MATERIAL_HEIGHT, heightSampler_.id());
+    glSamplerParameterf(anisotropicSampler_.id(), GL_TEXTURE_MAX_ANISOTROPY, std::clamp(settings.anisotropy, 1.0f, maxAnisotropy_));
+  glBindSampler(TEX_MATERIAL_HEIGHT, trilinearSampler_.id());
   for (const Batch& b : list.batches) {
+    const bool anisotropic = settings.anisotropicModels || b.material->heightMap;
+    const GLuint sampler = anisotropic ? anisotropicSampler_.id() : trilinearSampler_.id();
+    for (GLuint unit : {TEX_MATERIAL_ALBEDO, TEX_MATERIAL_NORMAL, TEX_MATERIAL_SPECULAR}) glBindSampler(unit, sampler);
     bindMaterial(*b.material, frame);
     instances_.draw(b);
   }

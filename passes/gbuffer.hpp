@@ -62,6 +62,11 @@ struct GBufferSettings {
   bool specularMapping = true;
   ParallaxMode parallax = ParallaxMode::Occlusion;
   float anisotropy = 16.0f;  // the most the material sampler may use; 1 = off (clamped to the driver's)
+  // Anisotropic filtering also for the materials without a height map (the statues; the room's
+  // surfaces, seen at grazing angles, always have it). Off by default on llvmpipe: Mesa 22.3's
+  // anisotropic filter never returns from some fragments of the statues' small triangles (a
+  // raster thread spins; reproduced by the test cli.frame_where_llvmpipe_aniso_hung).
+  bool anisotropicModels = true;
   bool culling = true;
 };
 
@@ -91,8 +96,8 @@ private:
   const Variant& bindMaterial(const Material& m, const FrameInputs& frame);
   std::map<int, Variant> variants_;
   // Anisotropic for the maps that are seen; plain trilinear for the height map, which the parallax
-  // search reads up to 33 times a fragment.
-  gl::Sampler sampler_, heightSampler_;
+  // search reads up to 33 times a fragment (and for the statues' maps without anisotropicModels).
+  gl::Sampler anisotropicSampler_, trilinearSampler_;
   InstanceBuffer instances_{"GBuffer.Instances"};
   float maxAnisotropy_;
   GBufferStats stats_;

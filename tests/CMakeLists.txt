@@ -79,6 +79,12 @@ if(EDELWEISS_BAKE_ASSETS)  # the default scene, the baked museum, exists only wh
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:edelweiss> -DSCENE=museum -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_museum.png
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_frame.cmake)
   set_tests_properties(cli.frame_of_the_museum PROPERTIES DEPENDS assets.scene_validates)
+  # The tour's frame 263 at 160x90: with the statues' maps filtered anisotropically, llvmpipe
+  # (Mesa 22.3) never finished it (GBufferSettings::anisotropicModels). A hang fails by the timeout.
+  add_test(NAME cli.frame_where_llvmpipe_aniso_hung
+    COMMAND $<TARGET_FILE:edelweiss> --headless --width 160 --height 90 --no-overlay
+            --eye -5.00215626 2.23175526 4.8346405 --look 0 1.20000005 0 frame --out ${CMAKE_CURRENT_BINARY_DIR}/cli_aniso_pose.png)
+  set_tests_properties(cli.frame_where_llvmpipe_aniso_hung PROPERTIES TIMEOUT 60 ENVIRONMENT "EGL_PLATFORM=surfaceless")
 endif()
 # Bad input: each gives one message naming what is wrong, and a non-zero exit.
 function(cli_fails name expect)
