@@ -2,11 +2,16 @@
 // moment the stop shows its effect (TourPath::showcase), against tests/golden/tour/<stop>.png
 // with golden.hpp's tolerance. Only where the build baked the museum.
 // Regenerate: EDELWEISS_UPDATE_GOLDEN=1 build/release/tests/gl_tests --gtest_filter='TourGolden.*'
+// Then each effect switched off and on at its own stop: it changes the picture where and how it
+// should (the buffers it must not touch stay bit-identical).
 #include "gl_test.hpp"
 #include "golden.hpp"
 #include "gltf_scene.hpp"
 #include "renderer.hpp"
 #include "tour.hpp"
+
+#include <algorithm>
+#include <cmath>
 
 namespace ew {
 namespace {
@@ -45,6 +50,136 @@ TEST_F(TourGolden, EveryStopMatchesItsGolden) {
     ASSERT_TRUE(ldr.valid());
     test::expectMatchesGolden(readbackLDR(renderer.graph, ldr), "tour/" + tour_.stops[k].name);
   }
+}
+
+// One render of a stop's showcase moment with `effect` set to `on` on top of the stop's switches.
+struct Shot {
+  std::vector<float> albedo, normal, specular, depth, hdr;  // RGBA, rows bottom-up
+  Image8 ldr;
+};
+
+class MuseumEffects : public TourGolden {
+protected:
+  static constexpr int W = 320, H = 180;
+  Shot shoot(const std::string& stop, const char* effect, bool on) {
+    const TourPath path(tour_);
+    size_t k = 0;
+    while (k < tour_.stops.size() && tour_.stops[k].name != stop) ++k;
+    EXPECT_LT(k, tour_.stops.size()) << stop;
+    const double t = path.showcase(std::min(k, tour_.stops.size() - 1));
+    const TourPose pose = path.at(t);
+    renderer_.effects = withSwitches(Effects{}, pose.switches);
+    setEffect(renderer_.effects, effect, on);
+    Camera camera = museum_->camera;
+    camera.position = pose.eye;
+    camera.target = pose.look;
+    const TexId ldr = renderer_.render(*museum_, camera, W, H, nullptr, t);
+    RenderGraph& g = renderer_.graph;
+    return {g.readRGBA(g.find("GBuffer.Albedo")), g.readRGBA(g.find("GBuffer.Normal")), g.readRGBA(g.find("GBuffer.Specular")),
+            g.readRGBA(g.find("GBuffer.Depth")),  g.readRGBA(g.find("Lighting.HDR")),   readbackLDR(g, ldr)};
+  }
+  // Pixels whose RGB differ by more than `by` in any channel.
+  static int changed(const std::vector<float>& a, const std::vector<float>& b, float by) {
+    int n = 0;
+    for (size_t i = 0; i < a.size(); i += 4)
+      n += std::abs(a[i] - b[i]) > by || std::abs(a[i + 1] - b[i + 1]) > by || std::abs(a[i + 2] - b[i + 2]) > by;
+    return n;
+  }
+  Renderer renderer_{gl::Profiler::Mode::CpuSync};
+};
+
+constexpr int kPixels = 320 * 180;
+
+TEST_F(MuseumEffects, NormalMappingChangesTheShadingNotTheGeometry) {
+  ASSERT_TRUE(museum_);
+  const Shot on = shoot("normal-mapping", "normal-map", true), off = shoot("normal-mapping", "normal-map", false);
+  EXPECT_EQ(on.depth, off.depth);
+  EXPECT_EQ(on.albedo, off.albedo);
+  const int normals = changed(on.normal, off.normal, 0.05f), lit = changed(on.hdr, off.hdr, 0.02f);
+  // Measured: 16,019 normals and 2,150 lit pixels of 57,600 (the statues' relief, the floor's joints).
+  EXPECT_GT(normals, kPixels / 8);
+  EXPECT_GT(lit, 1000);
+}
+
+TEST_F(MuseumEffects, SpecularMappingChangesOnlyTheSpecularChannel) {
+  ASSERT_TRUE(museum_);
+  const Shot on = shoot("specular", "specular-map", true), off = shoot("specular", "specular-map", false);
+  EXPECT_EQ(on.depth, off.depth);
+  EXPECT_EQ(on.albedo, off.albedo);
+  EXPECT_EQ(on.normal, off.normal);
+  const int spec = changed(on.specular, off.specular, 0.01f);
+  EXPECT_GT(spec, kPixels / 2) << "every material of the museum has a specular map";
+}
+
+TEST_F(MuseumEffects, ParallaxShiftsTheMapsNotTheDepth) {
+  ASSERT_TRUE(museum_);
+  for (const auto& [stop, effect] : {std::pair{"parallax", "parallax"}, std::pair{"pom", "pom"}}) {
+    const Shot on = shoot(stop, effect, true), off = shoot(stop, effect, false);
+    EXPECT_EQ(on.depth, off.depth) << stop;
+    const int albedo = changed(on.albedo, off.albedo, 0.02f);
+    // Measured: 2,503 (offset parallax against none) and 951 (occlusion against offset).
+    EXPECT_GT(albedo, std::string(effect) == "pom" ? 400 : 1000) << stop;
+  }
+}
+
+// Anisotropic filtering keeps the detail that trilinear filtering blurs where the floor recedes:
+// the albedo's change from one row to the next, over the farther half of the drawn pixels (by
+// window depth), is larger with it.
+TEST_F(MuseumEffects, AnisotropicFilteringSharpensTheFarFloor) {
+  ASSERT_TRUE(museum_);
+  const Shot on = shoot("aniso", "aniso", true), off = shoot("aniso", "aniso", false);
+  EXPECT_EQ(on.depth, off.depth);
+  std::vector<float> d;
+  for (size_t i = 0; i < on.depth.size(); i += 4)
+    if (on.depth[i] < 1.0f) d.push_back(on.depth[i]);
+  ASSERT_FALSE(d.empty());
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  const float median = d[d.size() / 2];
+  const auto detail = [&](const std::vector<float>& albedo, bool far) {
+    double sum = 0;
+    int n = 0;
+    for (int y = 0; y + 1 < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        const size_t i = (static_cast<size_t>(y) * W + x) * 4, j = i + W * 4;
+        if (on.depth[i] >= 1.0f || on.depth[j] >= 1.0f || (on.depth[i] > median) != far) continue;
+        for (int c = 0; c < 3; ++c) sum += std::abs(albedo[i + c] - albedo[j + c]);
+        ++n;
+      }
+    return sum / std::max(n, 1);
+  };
+  const double farOn = detail(on.albedo, true), farOff = detail(off.albedo, true);
+  const double nearOn = detail(on.albedo, false), nearOff = detail(off.albedo, false);
+  // Measured: far 0.0659 with, 0.0409 without; near 0.0420 and 0.0331.
+  EXPECT_GT(farOn, 1.3 * farOff);
+  EXPECT_GT(farOn / farOff, nearOn / nearOff) << "the far floor gains more than the near";
+}
+
+TEST_F(MuseumEffects, ShadowsOnlyDarken) {
+  ASSERT_TRUE(museum_);
+  const Shot on = shoot("shadows", "shadows", true), off = shoot("shadows", "shadows", false);
+  EXPECT_EQ(on.depth, off.depth);
+  int darker = 0, lighter = 0;
+  for (size_t i = 0; i < on.hdr.size(); i += 4)
+    for (int c = 0; c < 3; ++c) {
+      darker += on.hdr[i + c] > off.hdr[i + c] * (1.0f + 1e-5f) + 1e-6f;  // more light in shadow
+      lighter += on.hdr[i + c] < off.hdr[i + c] * 0.8f && c == 0;
+    }
+  EXPECT_EQ(darker, 0) << "a channel brighter with the shadows on";
+  EXPECT_GT(lighter, 2000) << "pixels more than 20% darker in shadow (measured 5,036)";
+}
+
+TEST_F(MuseumEffects, BloomOnlyAddsLight) {
+  ASSERT_TRUE(museum_);
+  const Shot on = shoot("bloom", "bloom", true), off = shoot("bloom", "bloom", false);
+  EXPECT_EQ(on.hdr, off.hdr);
+  int darker = 0, brighter8 = 0;
+  for (size_t i = 0; i < on.ldr.rgba.size(); i += 4)
+    for (int c = 0; c < 3; ++c) {
+      darker += on.ldr.rgba[i + c] + 1 < off.ldr.rgba[i + c];
+      brighter8 += c == 0 && on.ldr.rgba[i + c] > off.ldr.rgba[i + c] + 8;
+    }
+  EXPECT_EQ(darker, 0) << "a channel more than a level darker with bloom";
+  EXPECT_GT(brighter8, 300) << "pixels more than 8 levels brighter (measured 723)";
 }
 
 }  // namespace
