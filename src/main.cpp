@@ -320,12 +320,17 @@ int run(const std::string& command, const Options& o) {
         down[k] = now;
       }
       if (pressed[0]) break;
-      if (pressed[1]) paused = !paused;
+      // One line per key, so that a user (and tests/window_keys.sh) can follow what happened.
+      if (pressed[1]) {
+        paused = !paused;
+        std::fprintf(stderr, "edelweiss: %s at %.2f s\n", paused ? "paused" : "playing", t);
+      }
       if (pressed[2] || pressed[3]) {  // to the start of this stop's dwell, the previous or the next
         const ew::TourPose pose = tourPath->at(t);
         const size_t n = tourPath->stops(), here = static_cast<size_t>(pose.stop);
         const size_t to = pressed[3] ? (pose.dwelling ? here + 1 : here) % n : (here + n - 1) % n;
         t = tourPath->dwellStart(to);
+        std::fprintf(stderr, "edelweiss: to stop '%s'\n", tour.stops[to].name.c_str());
       }
       const auto now = std::chrono::steady_clock::now();
       const float dt = std::chrono::duration<float>(now - last).count();

@@ -175,6 +175,11 @@ if(XVFB_RUN)
     # undefined behaviour are still checked.
     set_tests_properties(cli.window_matches_headless PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
   endif()
+  find_program(XDOTOOL xdotool)
+  if(XDOTOOL AND EDELWEISS_BAKE_ASSETS)  # the window's tour keys, injected (the tour needs the museum)
+    add_test(NAME cli.window_tour_keys
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/window_keys.sh $<TARGET_FILE:edelweiss> ${CMAKE_CURRENT_BINARY_DIR}/window_keys.log)
+  endif()
 endif()
 
 if(EDELWEISS_BENCH)

@@ -100,6 +100,9 @@ bool Context::createWindow(const ContextOptions& o) {
     glfwTerminate();
     throw ContextError("GLFW: no window with an OpenGL 4.5 core context");
   }
+  // The keys are read once a frame (glfwGetKey), and a frame on llvmpipe can outlast a tap: sticky
+  // keys report a key pressed and released in between as pressed at the next read.
+  glfwSetInputMode(window_, GLFW_STICKY_KEYS, GLFW_TRUE);
   glfwMakeContextCurrent(window_);
   glfwSwapInterval(1);
   platform_ = "GLFW window";
