@@ -175,6 +175,7 @@ bool parseTour(std::string_view text, const std::string& file, std::span<const c
     error = file + ": larger than 1 MiB, not a tour file";
     return false;
   }
+  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);  // a UTF-8 byte-order mark: editors add one
   Parser parser(effects);
   size_t lineNo = 0;
   try {

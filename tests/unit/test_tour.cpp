@@ -64,8 +64,8 @@ TEST(TourParser, ReadsEveryField) {
   EXPECT_EQ(t.find("third"), nullptr);
 }
 
-TEST(TourParser, TakesWindowsLineEndsAndDefaults) {
-  const Tour t = parse("stop a\r\nlabel A\r\neye 1 2 3\r\nlook 0 0 0\r\n");
+TEST(TourParser, TakesWindowsLineEndsAByteOrderMarkAndDefaults) {
+  const Tour t = parse("\xEF\xBB\xBFstop a\r\nlabel A\r\neye 1 2 3\r\nlook 0 0 0\r\n");
   ASSERT_EQ(t.stops.size(), 1u);
   EXPECT_EQ(t.stops[0].label, "A");
   EXPECT_EQ(t.stops[0].dwell, 5.0);
