@@ -5,6 +5,7 @@
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfIO.h>
 #include <OpenEXR/ImfIntAttribute.h>
+#include <OpenEXR/ImfDoubleAttribute.h>
 #include <OpenEXR/ImfFloatAttribute.h>
 #include <OpenEXR/ImfMatrixAttribute.h>
 #include <OpenEXR/ImfVecAttribute.h>
@@ -41,7 +42,7 @@ bool exrStoresFloat(GLenum f) {
   return isDepthFormat(f) || f == GL_R32F || f == GL_RG32F || f == GL_RGB32F || f == GL_RGBA32F;
 }
 
-ExrDump gatherExrDump(const RenderGraph& graph, const FrameInputs& frame, int frameNumber, const std::string& stop) {
+ExrDump gatherExrDump(const RenderGraph& graph, const FrameInputs& frame, int frameNumber, const ExrTourPlace& tour) {
   ExrDump d;
   d.frameWidth = graph.width();
   d.frameHeight = graph.height();
@@ -53,12 +54,13 @@ ExrDump gatherExrDump(const RenderGraph& graph, const FrameInputs& frame, int fr
   d.nearZ = planes.x, d.farZ = planes.y, d.lightNear = light.x, d.lightFar = light.y;
   d.cameraPos = frame.cameraPos;
   d.frame = frameNumber;
-  d.stop = stop;
+  d.tour = tour;
   d.parts.push_back({"frame", d.frameWidth, d.frameHeight, {}});
   for (uint32_t i = 0; i < graph.count(); ++i) {
     const TexId id{i};
     const std::string& name = graph.name(id);
-    if (drawnAfterViews(name)) continue;
+    // Not this frame's: drawn after the views, or by a pass switched off (an earlier frame's).
+    if (drawnAfterViews(name) || !graph.declaredThisFrame(id)) continue;
     const glm::ivec2 s = graph.size(id);
     auto part = std::find_if(d.parts.begin(), d.parts.end(), [&](const ExrPart& p) { return p.width == s.x && p.height == s.y; });
     if (part == d.parts.end()) {
@@ -160,7 +162,11 @@ bool writeExrDump(const std::filesystem::path& path, const ExrDump& d, std::stri
       h.insert("lightFar", Imf::FloatAttribute(d.lightFar));
       h.insert("cameraPosition", Imf::V3fAttribute(Imath::V3f(d.cameraPos.x, d.cameraPos.y, d.cameraPos.z)));
       h.insert("frame", Imf::IntAttribute(d.frame));
-      if (!d.stop.empty()) h.insert("tourStop", Imf::StringAttribute(d.stop));
+      if (!d.tour.stop.empty()) {
+        h.insert("tourStop", Imf::StringAttribute(d.tour.stop));
+        h.insert("tourPhase", Imf::StringAttribute(d.tour.dwelling ? "dwell" : "flight"));
+        h.insert("tourTime", Imf::DoubleAttribute(d.tour.seconds));
+      }
       headers.push_back(std::move(h));
     }
     CheckedStream stream(tmp);

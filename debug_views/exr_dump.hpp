@@ -6,7 +6,8 @@
 // down. Every part's header carries what a position needs to be rebuilt from depth offline:
 // worldToCamera (the view), worldToNDC (projection * view), cameraProjection, lightViewProjection
 // (M44f, stored so that OpenEXR's row vectors give GL's p' = M p), near, far, lightNear,
-// lightFar, cameraPosition, frame and, for a tour frame, tourStop. The file is written to a
+// lightFar, cameraPosition, frame and, for a tour frame, tourStop (the stop dwelt at or flown
+// to), tourPhase ("dwell" or "flight") and tourTime (seconds into the loop). The file is written to a
 // temporary name beside the target through a stream that remembers any failed write, and renamed
 // only when all of it was written: a full disk or a missing directory leaves no file.
 #pragma once
@@ -33,6 +34,13 @@ struct ExrPart {
   std::vector<ExrChannel> channels;
 };
 
+// Where a tour frame is in the tour; no stop: not a tour frame.
+struct ExrTourPlace {
+  std::string stop;       // the stop the camera is at, or flying to
+  bool dwelling = false;  // at it
+  double seconds = 0.0;   // the tour's clock
+};
+
 struct ExrDump {
   std::vector<ExrPart> parts;  // parts[0] is the frame's size
   int frameWidth = 0, frameHeight = 0;
@@ -40,7 +48,7 @@ struct ExrDump {
   float nearZ = 0, farZ = 0, lightNear = 0, lightFar = 0;
   glm::vec3 cameraPos{0.0f};
   int frame = 0;
-  std::string stop;  // the tour stop, empty when none
+  ExrTourPlace tour;
 };
 
 // The components a format's texture holds, as EXR channel suffixes ("RGBA", "RG", "Z"), and
@@ -49,7 +57,8 @@ std::string exrComponents(GLenum format);
 bool exrStoresFloat(GLenum format);
 
 // Reads every texture of the graph back (all but those drawn after the views: Overlay.*, Debug.*).
-ExrDump gatherExrDump(const RenderGraph& graph, const FrameInputs& frame, int frameNumber, const std::string& stop);
+// The textures a pass asked for this frame only: one switched off still holds an earlier frame's.
+ExrDump gatherExrDump(const RenderGraph& graph, const FrameInputs& frame, int frameNumber, const ExrTourPlace& tour = {});
 
 // Writes the dump to `path` (temporary file, then rename). False with `error` naming the file.
 bool writeExrDump(const std::filesystem::path& path, const ExrDump& dump, std::string& error);

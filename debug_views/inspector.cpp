@@ -2,6 +2,7 @@
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
+#include <imgui.h>
 
 #include <stdexcept>
 
@@ -11,21 +12,56 @@
 
 namespace ew {
 
-Inspector::Inspector(Renderer& renderer, UiInfo& info, bool windowed) : renderer_(renderer), info_(info), windowed_(windowed) {
-  renderer_.view = [this](RenderGraph& g, const FrameInputs& f, TexId ldr) { return draw(g, f, ldr); };
+int ViewState::index(std::span<const std::string> names) const {
+  for (size_t i = 0; i < names.size(); ++i)
+    if (!view.empty() && names[i] == view) return static_cast<int>(i);
+  return -1;
 }
 
-Inspector::~Inspector() { renderer_.view = nullptr; }
+void ViewState::step(std::span<const std::string> names, int by) {
+  const int n = static_cast<int>(names.size()) + 1;  // the views and none
+  const int at = ((index(names) + 1 + by) % n + n) % n - 1;
+  view = at < 0 ? "" : names[static_cast<size_t>(at)];
+  if (view.empty() && layout == Layout::Split) layout = Layout::Single;  // nothing beside the frame
+}
+
+void ViewState::choose(std::span<const std::string> names, int i) {
+  view = i >= 0 && static_cast<size_t>(i) < names.size() ? names[static_cast<size_t>(i)] : "";
+  if (layout == Layout::Grid || (view.empty() && layout == Layout::Split)) layout = Layout::Single;
+}
+
+void ViewState::setGrid(bool on) {
+  if (on) layout = Layout::Grid;
+  else if (layout == Layout::Grid) layout = Layout::Single;
+}
+
+void ViewState::setSplit(bool on, std::span<const std::string> names) {
+  if (!on) {
+    if (layout == Layout::Split) layout = Layout::Single;
+    return;
+  }
+  if (view.empty() && !names.empty()) view = names.front();  // something to show beside the frame
+  if (!view.empty()) layout = Layout::Split;
+}
+
+Inspector::Inspector(Renderer& renderer, UiInfo& info, bool windowed) : renderer_(renderer), info_(info), windowed_(windowed) {
+  renderer_.view = [this](RenderGraph& g, const FrameInputs& f, TexId ldr) { return draw(g, f, ldr); };
+  if (windowed_) info_.panel = [this] { panel(); };
+}
+
+Inspector::~Inspector() {
+  renderer_.view = nullptr;
+  info_.panel = nullptr;
+}
 
 void Inspector::select(const std::string& choice) {
-  layout_ = Layout::Single;
-  view_.clear();
+  state_ = {};
   choice_ = choice;
   if (choice == "grid") {
-    layout_ = Layout::Grid;
+    state_.layout = ViewState::Layout::Grid;
     choice_.clear();
   } else if (choice.starts_with("split:")) {
-    layout_ = Layout::Split;
+    state_.layout = ViewState::Layout::Split;
     choice_ = choice.substr(6);
     if (choice_.empty()) throw std::runtime_error("--view split:NAME needs a view's name");
   }
@@ -40,12 +76,11 @@ void Inspector::poll(GLFWwindow* window) {
     down_[k] = now;
   }
   const bool shift = glfwGetKey(window, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS || glfwGetKey(window, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
-  if (pressed[0]) cycleStep_ += shift ? -1 : 1;
-  if (pressed[1]) layout_ = layout_ == Layout::Grid ? Layout::Single : Layout::Grid;
-  if (pressed[2]) {
-    layout_ = layout_ == Layout::Split ? Layout::Single : Layout::Split;
-    if (layout_ == Layout::Split && view_.empty()) cycleStep_ = 1;  // something to show beside the frame
-  }
+  // The last frame's list: the graph changes only when a texture is added, and draw() drops a
+  // view whose texture went away.
+  if (pressed[0]) state_.step(names_, shift ? -1 : 1);
+  if (pressed[1]) state_.setGrid(state_.layout != ViewState::Layout::Grid);
+  if (pressed[2]) state_.setSplit(state_.layout != ViewState::Layout::Split, names_);
   if (pressed[3]) probing_ = !probing_;
   if (pressed[4]) dumpRequested_ = true;
   double cx = 0, cy = 0;
@@ -61,68 +96,73 @@ nlohmann::json Inspector::probe(int x, int y) const {
   return probePixel(renderer_.graph, *last_, renderer_.lighting.settings, x, y);
 }
 
-std::filesystem::path Inspector::dumpExr(const std::filesystem::path& dir, int frameNumber, const std::string& tourStop) const {
+std::filesystem::path Inspector::dumpExr(const std::filesystem::path& path, int frameNumber) const {
   if (!last_) throw std::runtime_error("--dump-exr: no frame was drawn");
-  const std::filesystem::path path = exrDumpPath(dir, frameNumber, tourStop);
   std::string error;
-  if (!writeExrDump(path, gatherExrDump(renderer_.graph, *last_, frameNumber, tourStop), error)) throw std::runtime_error(error);
+  if (!writeExrDump(path, gatherExrDump(renderer_.graph, *last_, frameNumber, tour), error)) throw std::runtime_error(error);
   return path;
+}
+
+void Inspector::panel() {
+  const std::string preview = state_.view.empty() ? "final image" : state_.view;
+  ImGui::SetNextItemWidth(ImGui::GetFontSize() * 14.0f);
+  if (ImGui::BeginCombo("view", preview.c_str())) {
+    for (int i = -1; i < static_cast<int>(names_.size()); ++i) {
+      const std::string& name = i < 0 ? std::string("final image") : names_[static_cast<size_t>(i)];
+      if (ImGui::Selectable(name.c_str(), i == state_.index(names_) && (i >= 0 || state_.view.empty()))) state_.choose(names_, i);
+    }
+    ImGui::EndCombo();
+  }
+  bool grid = state_.layout == ViewState::Layout::Grid, split = state_.layout == ViewState::Layout::Split;
+  if (ImGui::Checkbox("grid", &grid)) state_.setGrid(grid);
+  ImGui::SameLine();
+  if (ImGui::Checkbox("split", &split)) state_.setSplit(split, names_);
 }
 
 TexId Inspector::draw(RenderGraph& graph, const FrameInputs& frame, TexId ldr) {
   last_ = frame;
   ++frames_;
   const std::vector<ViewSpec> views = listViews(graph);
+  names_.clear();
+  for (const ViewSpec& v : views) names_.push_back(v.name);
   ViewSpec current;
   std::string error;
   if (!choice_.empty()) {  // --view's name, now that the graph holds every texture
     if (!findView(graph, choice_, current, error)) throw std::runtime_error("--view: " + error);
-    view_ = current.name;
+    state_.view = current.name;
     choice_.clear();
   }
-  if (cycleStep_ != 0 && !views.empty()) {  // V and Shift+V: through the views, then none
-    int at = -1;
-    for (size_t i = 0; i < views.size(); ++i)
-      if (views[i].name == view_) at = static_cast<int>(i);
-    const int n = static_cast<int>(views.size()) + 1;
-    at = ((at + 1 + cycleStep_) % n + n) % n - 1;
-    view_ = at < 0 ? "" : views[static_cast<size_t>(at)].name;
-    cycleStep_ = 0;
-  }
-  if (!view_.empty() && !findView(graph, view_, current, error)) view_.clear();  // its texture went away
+  if (!state_.view.empty() && !findView(graph, state_.view, current, error)) state_.view.clear();  // its texture went away
+  using Layout = ViewState::Layout;
+  if (state_.view.empty() && state_.layout == Layout::Split) state_.layout = Layout::Single;
 
   info_.inspect.clear();
   info_.labels.clear();
   if (dumpRequested_) {
     dumpRequested_ = false;
     try {
-      info_.inspect.push_back("wrote " + dumpExr(".", frames_, stop).string());
+      // Named after the stop during its dwell, as the window shows it.
+      info_.inspect.push_back("wrote " + dumpExr(exrDumpPath(".", frames_, tour.dwelling ? tour.stop : ""), frames_).string());
     } catch (const std::exception& e) {
       info_.inspect.push_back(e.what());
     }
   }
-  if (windowed_) {
-    std::string where = "none";
-    for (size_t i = 0; i < views.size(); ++i)
-      if (views[i].name == view_) where = view_ + " (" + std::to_string(i + 1) + "/" + std::to_string(views.size()) + ")";
-    info_.inspect.push_back("view " + (layout_ == Layout::Grid ? std::string("grid of all") : where) +
-                            (layout_ == Layout::Split ? ", split" : ""));
-    info_.inspect.push_back("V/Shift+V view  G grid  C split  P probe  X dump EXR");
-  }
+  // The panel (panel()) shows the view, the grid and the split; the keys are listed under it.
+  if (windowed_) info_.inspect.push_back("V/Shift+V view  G grid  C split  P probe  X dump EXR");
   if (probing_ && mouse_.x >= 0 && mouse_.y >= 0 && mouse_.x < graph.width() && mouse_.y < graph.height())
     for (const std::string& line : probeSummary(probePixel(graph, frame, renderer_.lighting.settings, mouse_.x, mouse_.y)))
       info_.inspect.push_back(line);
 
   std::vector<ViewCell> cells;
-  if (layout_ == Layout::Grid) {
+  if (state_.layout == Layout::Grid) {
     for (const ViewSpec& v : views) cells.push_back({v, {}, {}});
-  } else if (!view_.empty()) {
+  } else if (!state_.view.empty()) {
     cells.push_back({current, {}, {}});
     for (const GBufferChannel& ch : kGBufferChannels)
       if (current.resource == ch.name) cells.back().caption = std::string(" (") + ch.contents + ")";
     if (current.mode == ViewMode::Luminance)
       cells.back().caption = " (EV: stops from mid-grey, luminance " + std::to_string(0.18f / pass_.settings.exposure).substr(0, 5) + ")";
-    if (layout_ == Layout::Split) {
+    if (state_.layout == Layout::Split) {
       ViewSpec final;
       final.name = "final (" + graph.name(ldr) + ")";
       final.resource = graph.name(ldr);

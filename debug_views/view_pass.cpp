@@ -54,19 +54,31 @@ int bestColumns(std::span<const float> aspects, int w, int h) {
 
 }  // namespace
 
-DebugViewPass::DebugViewPass()
-    : program_(buildProgram("DebugView.Program", {{GL_VERTEX_SHADER, "common/fullscreen.vert"},
-                                                  {GL_FRAGMENT_SHADER, "debug_views/view.frag"}})),
-      uMode_(requireUniform(program_, "u_mode")),
-      uComponent_(requireUniform(program_, "u_component")),
-      uScale_(requireUniform(program_, "u_scale")),
-      uRange_(requireUniform(program_, "u_range")),
-      uPlanes_(requireUniform(program_, "u_planes")),
-      uReference_(requireUniform(program_, "u_reference")),
-      uRect_(requireUniform(program_, "u_rect")),
-      uBar_(requireUniform(program_, "u_bar")),
-      viridis_(lutTexture("viridis", "DebugView.Viridis")),
-      turbo_(lutTexture("turbo", "DebugView.Turbo")) {}
+DebugViewPass::DebugViewPass() : viridis_(lutTexture("viridis", "DebugView.Viridis")), turbo_(lutTexture("turbo", "DebugView.Turbo")) {
+  variant(ViewMode::Colour, Draw::Taps);  // so a shader error shows at start-up
+}
+
+const DebugViewPass::Variant& DebugViewPass::variant(ViewMode mode, Draw draw) {
+  const int key = static_cast<int>(mode) * 3 + static_cast<int>(draw);
+  if (auto it = variants_.find(key); it != variants_.end()) return it->second;
+  const bool bar = draw == Draw::Bar;
+  const std::string defines = "#define VIEW_MODE " + std::to_string(static_cast<int>(mode)) + "\n#define VIEW_BAR " + (bar ? "1" : "0") +
+                              "\n#define VIEW_ONE_TAP " + (draw == Draw::OneTap ? "1" : "0") + "\n";
+  gl::Program p = buildProgram("DebugView.Program." + std::to_string(key),
+                               {{GL_VERTEX_SHADER, "common/fullscreen.vert"}, {GL_FRAGMENT_SHADER, "debug_views/view.frag"}}, defines);
+  Variant v{std::move(p), 0};
+  v.rect = requireUniform(v.program, "u_rect");
+  // The uniforms each variant's mapping reads (view.frag's mapTexel and bar); the others are
+  // compiled out.
+  const bool mapped = hasColourBar(mode);
+  if (!bar && (mode == ViewMode::Colour || mode == ViewMode::Component || mode == ViewMode::Luminance))
+    v.scale = requireUniform(v.program, "u_scale");
+  if (!bar && mapped) v.range = requireUniform(v.program, "u_range");
+  if (!bar && mode == ViewMode::Component) v.component = requireUniform(v.program, "u_component");
+  if (!bar && mode == ViewMode::Linear) v.planes = requireUniform(v.program, "u_planes");
+  if (!bar && mode == ViewMode::Luminance) v.reference = requireUniform(v.program, "u_reference");
+  return variants_.emplace(key, std::move(v)).first->second;
+}
 
 ViewRange DebugViewPass::range(const RenderGraph& graph, const FrameInputs& frame, const ViewSpec& v) const {
   ViewRange r;
@@ -136,8 +148,6 @@ TexId DebugViewPass::add(RenderGraph& graph, std::span<const ViewCell> cells) {
   // The overlay's font size at this frame height (ui.cpp scales 17 px by height / 720).
   const float font = 17.0f * std::clamp(static_cast<float>(size.y) / 720.0f, 0.6f, 2.0f);
 
-  const GLuint p = program_.id();
-  glUseProgram(p);
   glBindTextureUnit(TEX_VIEW_VIRIDIS, viridis_.id());
   glBindTextureUnit(TEX_VIEW_TURBO, turbo_.id());
   for (size_t i = 0; i < cells.size(); ++i) {
@@ -153,20 +163,26 @@ TexId DebugViewPass::add(RenderGraph& graph, std::span<const ViewCell> cells) {
     rects_.push_back(img);
 
     glBindTextureUnit(TEX_VIEW_SOURCE, graph.glName(graph.find(c.view.resource)));
-    glProgramUniform1i(p, uMode_, static_cast<int>(c.view.mode));
-    glProgramUniform1i(p, uComponent_, c.view.component);
-    glProgramUniform1f(p, uScale_, c.view.scale);
-    glProgramUniform2f(p, uRange_, c.range.lo, c.range.hi);
-    glProgramUniform2f(p, uPlanes_, c.range.nearZ, c.range.farZ);
-    glProgramUniform1f(p, uReference_, c.range.reference);
-    const auto draw = [&](glm::ivec4 r, int bar) {
+    // One texel a pixel (view.frag's tap count is 1 in both directions): the program without the loop.
+    const glm::ivec2 s = graph.size(graph.find(c.view.resource));
+    const bool oneTap = std::ceil(static_cast<float>(s.x) / static_cast<float>(img.z) - 1e-3f) <= 1.0f &&
+                        std::ceil(static_cast<float>(s.y) / static_cast<float>(img.w) - 1e-3f) <= 1.0f;
+    const auto draw = [&](glm::ivec4 r, Draw kind) {
+      const Variant& v = variant(c.view.mode, kind);
+      const GLuint p = v.program.id();
+      glUseProgram(p);
+      // Setting location -1 (a uniform this variant does not read) is a no-op in GL.
+      glProgramUniform1i(p, v.component, c.view.component);
+      glProgramUniform1f(p, v.scale, c.view.scale);
+      glProgramUniform2f(p, v.range, c.range.lo, c.range.hi);
+      glProgramUniform2f(p, v.planes, c.range.nearZ, c.range.farZ);
+      glProgramUniform1f(p, v.reference, c.range.reference);
       glViewport(r.x, r.y, r.z, r.w);
       glScissor(r.x, r.y, r.z, r.w);
-      glProgramUniform4f(p, uRect_, static_cast<float>(r.x), static_cast<float>(r.y), static_cast<float>(r.z), static_cast<float>(r.w));
-      glProgramUniform1i(p, uBar_, bar);
+      glProgramUniform4f(p, v.rect, static_cast<float>(r.x), static_cast<float>(r.y), static_cast<float>(r.z), static_cast<float>(r.w));
       triangle_.draw();
     };
-    draw(img, 0);
+    draw(img, oneTap ? Draw::OneTap : Draw::Taps);
 
     const float top = static_cast<float>(size.y - (img.y + img.w));  // ImGui's y of the image's top
     if (cells.size() == 1)
@@ -179,7 +195,7 @@ TexId DebugViewPass::add(RenderGraph& graph, std::span<const ViewCell> cells) {
     const glm::ivec4 bar(img.x + (img.z - bw) / 2, img.y + std::max(3, static_cast<int>(font * 0.4f)), bw, bh);
     bars_.push_back(bar);
     fill({bar.x - 1, bar.y - 1, bar.z + 2, bar.w + 2}, 0.0f);
-    draw(bar, 1);
+    draw(bar, Draw::Bar);
     const float labelY = static_cast<float>(size.y - (bar.y + bar.w)) - font - 1.0f;
     const float left = static_cast<float>(bar.x), right = static_cast<float>(bar.x + bar.z);
     const ViewRange& r = c.range;

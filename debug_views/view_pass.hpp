@@ -6,6 +6,7 @@
 // view beside Tonemap.LDR; grid mode is every view. It is a pass of its own, after the frame's:
 // nothing of it lives in the lighting shader or any other.
 #pragma once
+#include <map>
 #include <span>
 #include <vector>
 
@@ -46,8 +47,17 @@ public:
   DebugViewSettings settings;
 
 private:
-  gl::Program program_;
-  GLint uMode_, uComponent_, uScale_, uRange_, uPlanes_, uReference_, uRect_, uBar_;
+  // One program per mode and kind of draw (VIEW_MODE; VIEW_BAR, VIEW_ONE_TAP), compiled when
+  // first drawn, as the G-buffer's material variants are: llvmpipe runs both sides of a branch on
+  // a uniform, so one program of every mode cost every mode's work (see view.frag).
+  enum class Draw { Taps, OneTap, Bar };
+  struct Variant {
+    gl::Program program;
+    GLint rect;
+    GLint component = -1, scale = -1, range = -1, planes = -1, reference = -1;  // where it uses them
+  };
+  const Variant& variant(ViewMode mode, Draw draw);
+  std::map<int, Variant> variants_;
   gl::Texture viridis_, turbo_;
   FullscreenTriangle triangle_{"DebugView.Triangle"};
   std::vector<glm::ivec4> rects_, bars_;

@@ -1,6 +1,7 @@
 // edelweiss: the one executable. `tour` flies the museum tour (assets/tour.txt) in a window when
-// there is a display, or headless into numbered PNGs and an MP4; `sheet` writes one labelled frame
-// per tour stop into a contact sheet; `frame` renders frames and writes the last as an image.
+// there is a display, or headless into numbered PNGs and an MP4, or dumps one of its frames into
+// an EXR; `sheet` writes one labelled frame per tour stop into a contact sheet; `frame` renders
+// frames and writes the last as an image.
 #include <CLI/CLI.hpp>
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -14,6 +15,7 @@
 #include <unistd.h>
 
 #include "capture.hpp"
+#include "debug_views/exr_dump.hpp"
 #include "debug_views/inspector.hpp"
 #include "gl/context.hpp"
 #include "gl/shader.hpp"
@@ -43,6 +45,7 @@ struct Options {
   int fps = 30, columns = 5;
   std::string view, dumpExr;  // debug view and EXR dumps (debug_views/)
   std::vector<int> probe;
+  int dumpFrame = -1;  // tour --dump-exr: which frame
 };
 
 // The shadow frustum the fit gave, and what one texel of the map covers on the floor below the light.
@@ -151,6 +154,17 @@ ew::Camera tourCamera(const ew::Scene& scene, const ew::TourPose& pose) {
   return c;
 }
 
+// The headless tour's frames, as tour times at --fps: the whole loop, or the dwell of the one stop
+// --stop names; --frames keeps the first so many.
+std::vector<double> tourFrameTimes(const ew::TourPath& path, const ew::Tour& tour, const std::vector<size_t>& stops, const Options& o) {
+  const double begin = o.stop.empty() ? 0.0 : path.dwellStart(stops[0]);
+  const double length = o.stop.empty() ? path.duration() : tour.stops[stops[0]].dwell;
+  std::vector<double> times;
+  for (int f = 0; f < static_cast<int>(std::ceil(length * o.fps - 1e-9)); ++f) times.push_back(begin + f / static_cast<double>(o.fps));
+  if (o.frames > 0 && static_cast<size_t>(o.frames) < times.size()) times.resize(static_cast<size_t>(o.frames));
+  return times;
+}
+
 int run(const std::string& command, const Options& o) {
   ew::Tonemap op;
   if (!ew::parseTonemap(o.tonemap, op))
@@ -165,9 +179,17 @@ int run(const std::string& command, const Options& o) {
   ew::Tour tour;
   if (command != "frame" && !ew::loadTour(o.tour, ew::kEffectNames, tour, error)) throw std::runtime_error(error);
   const std::vector<size_t> stops = command == "frame" ? std::vector<size_t>{} : chosenStops(tour, o.stop);
+  std::optional<ew::TourPath> tourPath;  // the tour and the sheet only
+  if (!tour.stops.empty()) tourPath.emplace(tour);
+  const bool tourDump = command == "tour" && !o.dumpExr.empty();  // one headless frame into an EXR
+  const std::vector<double> times = command == "tour" ? tourFrameTimes(*tourPath, tour, stops, o) : std::vector<double>{};
+  if (tourDump && static_cast<size_t>(o.dumpFrame) >= times.size())
+    throw std::runtime_error("--frame " + std::to_string(o.dumpFrame) + ": the " + (o.stop.empty() ? "tour" : "stop '" + o.stop + "'") +
+                             " has " + std::to_string(times.size()) + " frames at --fps " + std::to_string(o.fps) + ", 0 to " +
+                             std::to_string(times.size() - 1));
 
   ew::gl::ContextOptions co;
-  co.headless = o.headless || command == "sheet";
+  co.headless = o.headless || command == "sheet" || tourDump;
   co.debug = o.glDebug;
   co.width = o.width;
   co.height = o.height;
@@ -225,12 +247,10 @@ int run(const std::string& command, const Options& o) {
     };
     return o.overlay ? renderer.render(scene, camera, w, h, overlay, seconds) : renderer.render(scene, camera, w, h, nullptr, seconds);
   };
-  std::optional<ew::TourPath> tourPath;  // the tour and the sheet only
-  if (!tour.stops.empty()) tourPath.emplace(tour);
   const auto tourFrame = [&](double t, const ew::TourPose& pose, int w, int h, float dt) {
     renderer.effects = ew::withSwitches(userEffects, pose.switches);
     info.label = pose.label;
-    inspector.stop = pose.dwelling ? tour.stops[static_cast<size_t>(pose.stop)].name : "";
+    inspector.tour = {tour.stops[static_cast<size_t>(pose.stop)].name, pose.dwelling, t};
     info.labelAlpha = pose.labelAlpha;
     return frame(tourCamera(scene, pose), w, h, dt, t);
   };
@@ -254,7 +274,7 @@ int run(const std::string& command, const Options& o) {
     renderer.graph.profiler().collect(true);
     if (!o.out.empty() && ldr.valid()) write(ldr, o.out);
     if (o.probe.size() == 2) std::printf("%s\n", inspector.probe(o.probe[0], o.probe[1]).dump(2).c_str());
-    if (!o.dumpExr.empty()) std::fprintf(stderr, "edelweiss: wrote %s\n", inspector.dumpExr(o.dumpExr, frames - 1, "").c_str());
+    if (!o.dumpExr.empty()) std::fprintf(stderr, "edelweiss: wrote %s\n", inspector.dumpExr(ew::exrDumpPath(o.dumpExr, frames - 1, ""), frames - 1).c_str());
   } else if (command == "sheet") {  // one labelled frame per stop, where its effect shows (switched on)
     info.details = false;
     countsShown = false;
@@ -267,6 +287,20 @@ int run(const std::string& command, const Options& o) {
     const std::filesystem::path out = o.out.empty() ? "sheet.png" : o.out;
     if (!ew::writeImage(out, ew::tileImages(tiles, o.columns), error)) throw std::runtime_error(error);
     std::fprintf(stderr, "edelweiss: wrote %s (%zu stops)\n", out.c_str(), tiles.size());
+  } else if (tourDump) {  // frame --frame of the headless tour into DIR/frame_NNNNN.exr
+    // Frame N alone, at its time and pose: nothing of a frame depends on the frames before it (the
+    // animation is a function of the clock, the shadow map's static copy is redrawn whenever
+    // what it holds changes, and the dump leaves out the textures this frame did not draw), so it
+    // is the frame the whole run would have drawn (DumpTourFrame in the GL tests checks).
+    info.details = false;
+    const size_t f = static_cast<size_t>(o.dumpFrame);
+    const ew::TourPose pose = tourPath->at(times[f]);
+    tourFrame(times[f], pose, o.width, o.height, 1.0f / static_cast<float>(o.fps));
+    std::fprintf(stderr, "edelweiss: frame %zu (of 0 to %zu) at %.2f s, %s '%s'\n", f, times.size() - 1, times[f],
+                 pose.dwelling ? "at" : "flying to", tour.stops[static_cast<size_t>(pose.stop)].name.c_str());
+    renderer.graph.profiler().collect(true);
+    const int number = static_cast<int>(f);
+    std::fprintf(stderr, "edelweiss: wrote %s\n", inspector.dumpExr(ew::exrDumpPath(o.dumpExr, number, ""), number).c_str());
   } else if (!windowed) {  // headless tour: numbered PNGs at a fixed step, then an MP4
     info.details = false;  // the per-pass times would cover a small frame; --stats prints them
     const std::filesystem::path dir = o.out.empty() ? "tour" : o.out;
@@ -275,12 +309,6 @@ int run(const std::string& command, const Options& o) {
     if (!std::filesystem::is_directory(dir)) throw std::runtime_error(dir.string() + ": cannot create the directory");
     for (const auto& entry : std::filesystem::directory_iterator(dir))  // a longer run's frames would join the video
       if (entry.path().filename().string().starts_with("frame_") && entry.path().extension() == ".png") std::filesystem::remove(entry.path(), ec);
-    // The whole loop, or the dwell of the one stop --stop names.
-    const double begin = o.stop.empty() ? 0.0 : tourPath->dwellStart(stops[0]);
-    const double length = o.stop.empty() ? tourPath->duration() : tour.stops[stops[0]].dwell;
-    std::vector<double> times;
-    for (int f = 0; f < static_cast<int>(std::ceil(length * o.fps - 1e-9)); ++f) times.push_back(begin + f / static_cast<double>(o.fps));
-    if (o.frames > 0 && static_cast<size_t>(o.frames) < times.size()) times.resize(static_cast<size_t>(o.frames));
     const bool tty = isatty(fileno(stderr));
     for (size_t f = 0; f < times.size(); ++f) {
       const ew::TourPose pose = tourPath->at(times[f]);
@@ -401,6 +429,12 @@ int main(int argc, char** argv) {
   tour->add_option("--fps", o.fps, "Headless: frames per second of tour time (default 30)")->check(CLI::Range(1, 240));
   tour->add_option("--frames", o.frames, "Headless: stop after this many frames")->check(CLI::Range(1, 1000000));
   tour->add_option("--seconds", o.seconds, "Windowed: close after this many seconds");
+  auto* tourDump = tour->add_option("--dump-exr", o.dumpExr, "Headless: write every buffer of frame --frame into DIR/frame_NNNNN.exr "
+                                                               "(no PNGs)");
+  auto* dumpFrame = tour->add_option("--frame", o.dumpFrame, "With --dump-exr: the frame, numbered as the PNGs (0 = the first; at --fps)")
+                        ->check(CLI::NonNegativeNumber);
+  tourDump->needs(dumpFrame);
+  dumpFrame->needs(tourDump);
   auto* sheet = app.add_subcommand("sheet", "Write a contact sheet: one labelled frame per tour stop");
   sheet->add_option("--out", o.out, "The image to write (default sheet.png)");
   sheet->add_option("--columns", o.columns, "Frames per row (default 5)")->check(CLI::Range(1, 100));

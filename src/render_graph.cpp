@@ -13,6 +13,7 @@ bool isDepthFormat(GLenum f) {
 void RenderGraph::setFrameSize(int w, int h) {
   width_ = std::max(w, 0);
   height_ = std::max(h, 0);
+  ++frame_;
 }
 
 glm::ivec2 RenderGraph::resolve(const TexDesc& d) const {
@@ -48,9 +49,10 @@ TexId RenderGraph::texture(std::string_view name, const TexDesc& desc) {
       e.desc = desc;
       allocate(e);
     }
+    e.frame = frame_;
     return {i};
   }
-  entries_.push_back({std::string(name), desc, {}, 0, 0});
+  entries_.push_back({std::string(name), desc, {}, 0, 0, frame_});
   allocate(entries_.back());
   return {static_cast<uint32_t>(entries_.size() - 1)};
 }

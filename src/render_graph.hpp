@@ -38,6 +38,7 @@ class RenderGraph {
 public:
   explicit RenderGraph(gl::Profiler::Mode timing) : profiler_(timing) {}
 
+  // Begins a frame (Renderer::render calls it first): declaredThisFrame counts from here.
   void setFrameSize(int width, int height);
   int width() const { return width_; }
   int height() const { return height_; }
@@ -52,6 +53,9 @@ public:
   GLenum format(TexId id) const { return entries_.at(id.index).desc.format; }
   // Every texture, in creation order: TexId{0} .. TexId{count() - 1} (debug views, EXR dumps).
   uint32_t count() const { return static_cast<uint32_t>(entries_.size()); }
+  // Whether a pass asked for the texture since the frame began: one this frame did not ask for
+  // (its effect switched off) still holds an earlier frame's contents, or another size's.
+  bool declaredThisFrame(TexId id) const { return entries_.at(id.index).frame == frame_; }
 
   // A complete framebuffer with these attachments (colour in MRT order); cached until one of
   // them is reallocated.
@@ -88,11 +92,13 @@ private:
     TexDesc desc;
     gl::Texture texture;
     int width = 0, height = 0;
+    uint64_t frame = 0;  // the frame that last asked for it
   };
   void allocate(Entry& e);
   glm::ivec2 resolve(const TexDesc& d) const;
 
   int width_ = 0, height_ = 0;
+  uint64_t frame_ = 0;
   std::vector<Entry> entries_;
   std::map<std::string, gl::Framebuffer, std::less<>> framebuffers_;
   gl::Profiler profiler_;

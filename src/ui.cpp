@@ -63,7 +63,7 @@ void Ui::layout(const UiInfo& info, int width, int height, float dt) {
   const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
                                  ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
                                  ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoMove;
-  const bool stats = info.details || !info.lines.empty() || !info.inspect.empty();
+  const bool stats = info.details || !info.lines.empty() || !info.inspect.empty() || info.panel;
   if (stats) {
     ImGui::SetNextWindowPos(ImVec2(10, 10));
     ImGui::SetNextWindowBgAlpha(0.55f);
@@ -94,7 +94,8 @@ void Ui::layout(const UiInfo& info, int width, int height, float dt) {
       ImGui::TextDisabled("(%s)", info.profiler->modeName());
     }
     for (const std::string& line : info.lines) ImGui::TextUnformatted(line.c_str());
-    if (!info.inspect.empty()) ImGui::Separator();
+    if (!info.inspect.empty() || info.panel) ImGui::Separator();
+    if (info.panel) info.panel();
     for (const std::string& line : info.inspect) ImGui::TextUnformatted(line.c_str());
   }
   if (stats) ImGui::End();  // whatever Begin returned

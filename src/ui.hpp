@@ -1,7 +1,8 @@
 // The overlay's content, built with Dear ImGui each frame: the scene and effect label, the
 // renderer and platform, and the per-pass times. With a window, ImGui's GLFW backend feeds it
-// input; headless, it gets only the frame size and time.
+// input, and UiInfo::panel adds widgets; headless, it gets only the frame size and time.
 #pragma once
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,7 +28,8 @@ struct UiInfo {
   const gl::Profiler* profiler = nullptr;
   std::vector<std::string> lines;  // below the times: counts, memory, the effect switches
   bool details = true;  // the title, renderer and times; without them only `lines` (none: no box)
-  std::vector<std::string> inspect;  // after `lines`: the debug view, its keys, the pixel probe
+  std::vector<std::string> inspect;  // after `lines`: the debug views' keys, the pixel probe
+  std::function<void()> panel;       // window only: widgets after `inspect` (the debug-view chooser)
   std::vector<ScreenLabel> labels;   // drawn over the frame, outside any window
 };
 

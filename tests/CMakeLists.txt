@@ -10,6 +10,7 @@ add_executable(unit_tests
   unit/test_gltf_scene.cpp
   unit/test_culling.cpp
   unit/test_tour.cpp
+  unit/test_view_state.cpp
 )
 target_link_libraries(unit_tests PRIVATE edelweiss_core GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE EDELWEISS_TOUR_FILE="${CMAKE_SOURCE_DIR}/assets/tour.txt")
@@ -123,6 +124,27 @@ if(EXRINFO)
   set_tests_properties(cli.exr_dump_reads_in_exrinfo PROPERTIES DEPENDS cli.inspects_a_frame
                        PASS_REGULAR_EXPRESSION "part 2: Shadow.*'Shadow.Depth.Z': float")
 endif()
+# One tour frame into an EXR: frame 15 of tests/data/dump_tour.txt at --fps 10 flies to 'far', 25 dwells
+# there; a frame past the tour's end and a missing directory are refused before anything is drawn.
+find_program(EXRHEADER exrheader)
+if(EXRHEADER)
+  foreach(case "15;flight;1.5" "25;dwell;2.5")
+    list(GET case 0 frame)
+    list(GET case 1 phase)
+    list(GET case 2 seconds)
+    add_test(NAME cli.tour_dumps_frame_${frame}
+      COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:edelweiss> -DEXRHEADER=${EXRHEADER} -DTOUR=${CMAKE_CURRENT_SOURCE_DIR}/data/dump_tour.txt
+              -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_tour_dump_${frame} -DFRAME=${frame} -DSTOP=far -DPHASE=${phase} -DSECONDS=${seconds}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_tour_dump.cmake)
+  endforeach()
+endif()
+cli_fails(tour_names_a_frame_past_its_end "--frame 40: the tour has 40 frames at --fps 10, 0 to 39"
+          ARGS --headless --scene test-room tour --tour ${CMAKE_CURRENT_SOURCE_DIR}/data/dump_tour.txt --fps 10
+               --dump-exr ${CMAKE_CURRENT_BINARY_DIR} --frame 40)
+cli_fails(tour_names_a_missing_dump_directory "--dump-exr /nonexistent-edelweiss: the directory does not exist"
+          ARGS --headless --scene test-room tour --dump-exr /nonexistent-edelweiss --frame 0)
+cli_fails(tour_frame_needs_a_dump "--frame requires --dump-exr"
+          ARGS --headless --scene test-room tour --frame 3)
 cli_fails(names_a_bad_view "--view: no debug view 'GBuffer.Nope' \\(views: [^)]*GBuffer.Albedo, GBuffer.Normal, GBuffer.Specular:intensity"
           ARGS --headless --width 32 --height 18 --scene test-room frame --view GBuffer.Nope)
 cli_fails(names_a_missing_dump_directory "--dump-exr /nonexistent-edelweiss: the directory does not exist"

@@ -22,6 +22,7 @@
 #include <set>
 
 #include "debug_views/exr_dump.hpp"
+#include "debug_views/inspector.hpp"
 #include "debug_views/probe.hpp"
 #include "debug_views/view_pass.hpp"
 #include "debug_views/views.hpp"
@@ -31,6 +32,10 @@
 #include "lighting.hpp"
 #include "renderer.hpp"
 #include "scene_reference.hpp"
+#include "tour.hpp"
+#ifdef EDELWEISS_ASSET_DIR
+#include "gltf_scene.hpp"
+#endif
 
 namespace ew {
 namespace {
@@ -114,6 +119,49 @@ TEST_F(DebugViews, EveryViewMatchesTheCpuMapping) {
         for (int c = 0; c < 3; ++c) ASSERT_NEAR(got[c], want[c], 1.5f / 255) << "pixel " << x << "," << y << " channel " << c;
       }
     EXPECT_EQ(background, W * H - r.z * r.w);
+  }
+}
+
+// A view smaller than its texture (the grid's cells, the shadow map): each pixel the mean of the
+// mapped texels its taps fall on, against the CPU at every pixel. view.frag's loop runs only
+// here: a view at 1:1 gets the program without it. Footprints of 4 (4x4 taps) and 2.5 (3x3) keep
+// every tap clear of a texel's edge, so CPU and GPU fetch the same texels.
+TEST_F(DebugViews, ASmallerViewAveragesTheMappedTexelsOfItsFootprint) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::vector<float> hdr(192 * 96 * 4), depth(120 * 60);
+  for (float& v : hdr) v = 0.01f + 3.0f * u(rng) * u(rng);
+  for (float& d : depth) d = u(rng) < 0.1f ? 1.0f : 0.9f + 0.0995f * u(rng);
+  graph.upload(graph.texture("Test.Big", {GL_RGBA16F, SizeRule::Fixed, 192, 96}), hdr);
+  graph.upload(graph.texture("Test.BigDepth", {GL_DEPTH_COMPONENT32F, SizeRule::Fixed, 120, 60}), depth);
+  DebugViewPass pass;
+  pass.settings.colourBars = false;
+  for (const char* name : {"Test.Big:luminance", "Test.Big:colour", "Test.Big:g", "Test.BigDepth:linear", "Test.BigDepth:raw"}) {
+    SCOPED_TRACE(name);
+    ViewSpec v;
+    std::string error;
+    ASSERT_TRUE(findView(graph, name, v, error)) << error;
+    const ViewCell cell{v, pass.range(graph, frame, v), {}};
+    const std::vector<float> shown = graph.readRGBA(pass.add(graph, std::span<const ViewCell>(&cell, 1)));
+    const glm::ivec4 r = pass.rects().at(0);
+    const TexId src = graph.find(v.resource);
+    const glm::ivec2 size = graph.size(src);
+    const glm::vec2 footprint = glm::vec2(size) / glm::vec2(r.z, r.w);
+    ASSERT_EQ(r, glm::ivec4(0, 0, W, H)) << "the frame's aspect: filled";
+    const glm::ivec2 taps = glm::clamp(glm::ivec2(glm::ceil(footprint - 1e-3f)), glm::ivec2(1), glm::ivec2(4));
+    ASSERT_GT(taps.x * taps.y, 8);
+    const std::vector<float> values = graph.readRGBA(src);
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        glm::vec3 want(0.0f);
+        for (int j = 0; j < taps.y; ++j)
+          for (int i = 0; i < taps.x; ++i) {
+            const glm::vec2 at = (glm::vec2(x, y) + (glm::vec2(i, j) + 0.5f) / glm::vec2(taps)) * footprint;
+            want += mapTexel(v, texel(values, src, glm::clamp(glm::ivec2(glm::floor(at)), glm::ivec2(0), size - 1)), cell.range);
+          }
+        want /= static_cast<float>(taps.x * taps.y);
+        for (int c = 0; c < 3; ++c) ASSERT_NEAR(shown[(y * W + x) * 4 + c], want[c], 1.5f / 255) << "pixel " << x << "," << y << " channel " << c;
+      }
   }
 }
 
@@ -313,7 +361,7 @@ TEST_F(Dump, ExrHoldsEveryBufferAndRebuildsPositions) {
   const RenderGraph& graph = renderer.graph;
   const std::filesystem::path path = exrDumpPath(dir, 7, "bloom");
   std::string error;
-  ASSERT_TRUE(writeExrDump(path, gatherExrDump(graph, f, 7, "bloom"), error)) << error;
+  ASSERT_TRUE(writeExrDump(path, gatherExrDump(graph, f, 7, {"bloom", true, 12.25}), error)) << error;
   EXPECT_FALSE(std::filesystem::exists(partialPath(path)));
 
   auto in = OIIO::ImageInput::open(path.string());
@@ -328,6 +376,10 @@ TEST_F(Dump, ExrHoldsEveryBufferAndRebuildsPositions) {
     ASSERT_TRUE(in->read_image(sub, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()));
     EXPECT_EQ(spec.get_int_attribute("frame"), 7);
     EXPECT_EQ(spec.get_string_attribute("tourStop"), "bloom");
+    EXPECT_EQ(spec.get_string_attribute("tourPhase"), "dwell");
+    const OIIO::ParamValue* time = spec.find_attribute("tourTime", OIIO::TypeDesc::DOUBLE);
+    ASSERT_TRUE(time);
+    EXPECT_EQ(*static_cast<const double*>(time->data()), 12.25);
     if (sub == 0) {
       EXPECT_EQ(spec.get_string_attribute("oiio:subimagename"), "frame");
       const OIIO::ParamValue* m = spec.find_attribute("worldToNDC", OIIO::TypeMatrix44);
@@ -399,7 +451,7 @@ TEST_F(Dump, AFailedWriteLeavesNoFile) {
   Scene scene = makeTestScene();
   Renderer renderer(gl::Profiler::Mode::CpuSync);
   ASSERT_TRUE(renderer.render(scene, scene.camera, DW, DH, nullptr).valid());
-  const ExrDump dump = gatherExrDump(renderer.graph, makeFrameInputs(scene, scene.camera, DW, DH), 0, "");
+  const ExrDump dump = gatherExrDump(renderer.graph, makeFrameInputs(scene, scene.camera, DW, DH), 0);
   const std::filesystem::path path = exrDumpPath(dir, 0, "");
   std::string error;
   EXPECT_FALSE(writeExrDump(dir / "missing" / "x.exr", dump, error));
@@ -426,6 +478,171 @@ TEST_F(Dump, AFailedWriteLeavesNoFile) {
   EXPECT_TRUE(writeExrDump(path, dump, error)) << error;
   EXPECT_GT(std::filesystem::file_size(path), 64u * 1024u);
 }
+
+// The inspector draws what its state (the keys' and the panel's) says: the chosen view alone, the
+// view beside the final image, the grid of every view, or the final image itself.
+class DebugViewsInspector : public Dump {};
+
+TEST_F(DebugViewsInspector, ShowsWhatItsStateSays) {
+  Scene scene = makeTestScene();
+  Renderer renderer(gl::Profiler::Mode::CpuSync);
+  UiInfo info;
+  Inspector inspector(renderer, info, false);
+  const auto draw = [&] { return renderer.graph.name(renderer.render(scene, scene.camera, DW, DH, nullptr)); };
+  EXPECT_EQ(draw(), "Tonemap.LDR") << "no view chosen: the final image";
+  const std::vector<std::string> names = inspector.names();
+  ASSERT_GE(names.size(), 10u);
+  const auto texts = [&] {
+    std::vector<std::string> t;
+    for (const ScreenLabel& l : info.labels) t.push_back(l.text);
+    return t;
+  };
+  for (int i : {0, 4, static_cast<int>(names.size()) - 1}) {
+    SCOPED_TRACE(names[static_cast<size_t>(i)]);
+    inspector.state().choose(names, i);
+    EXPECT_EQ(draw(), "Debug.View");
+    ASSERT_FALSE(info.labels.empty());
+    EXPECT_TRUE(info.labels[0].text.starts_with(names[static_cast<size_t>(i)])) << info.labels[0].text;
+    for (const std::string& t : texts()) EXPECT_FALSE(t.starts_with("final")) << t;
+  }
+  inspector.state().setSplit(true, names);
+  EXPECT_EQ(draw(), "Debug.View");
+  std::vector<std::string> shown = texts();
+  EXPECT_TRUE(shown.at(0).starts_with(names.back()));
+  EXPECT_EQ(std::count(shown.begin(), shown.end(), "final (Tonemap.LDR)"), 1);
+  inspector.state().setGrid(true);
+  EXPECT_EQ(draw(), "Debug.View");
+  shown = texts();
+  for (const std::string& n : names) EXPECT_EQ(std::count(shown.begin(), shown.end(), n), 1) << n;
+  inspector.state().choose(names, -1);
+  EXPECT_EQ(draw(), "Tonemap.LDR");
+}
+
+// One frame of a tour as `edelweiss tour` draws it (src/main.cpp's tourFrame): the stop's
+// switches over the defaults, the camera at the pose, the animation's clock at the tour's time.
+FrameInputs drawTourFrame(Renderer& renderer, Scene& scene, const TourPath& path, double t, int w, int h) {
+  const TourPose pose = path.at(t);
+  renderer.effects = withSwitches(Effects{}, pose.switches);
+  Camera camera = scene.camera;
+  camera.position = pose.eye;
+  camera.target = pose.look;
+  EXPECT_TRUE(renderer.render(scene, camera, w, h, nullptr, t).valid());
+  return makeFrameInputs(scene, camera, w, h);
+}
+
+// Two dumps hold the same parts, channels and values bit for bit, and the same matrices.
+void expectSameDump(const ExrDump& a, const ExrDump& b) {
+  ASSERT_EQ(a.parts.size(), b.parts.size());
+  for (size_t p = 0; p < a.parts.size(); ++p) {
+    const ExrPart &pa = a.parts[p], &pb = b.parts[p];
+    SCOPED_TRACE(pa.name);
+    ASSERT_EQ(pa.name, pb.name);
+    ASSERT_EQ(glm::ivec2(pa.width, pa.height), glm::ivec2(pb.width, pb.height));
+    ASSERT_EQ(pa.channels.size(), pb.channels.size());
+    for (size_t c = 0; c < pa.channels.size(); ++c) {
+      ASSERT_EQ(pa.channels[c].name, pb.channels[c].name);
+      ASSERT_EQ(pa.channels[c].values.size(), pb.channels[c].values.size());
+      size_t differ = 0;
+      for (size_t i = 0; i < pa.channels[c].values.size(); ++i)
+        differ += std::memcmp(&pa.channels[c].values[i], &pb.channels[c].values[i], sizeof(float)) != 0;
+      EXPECT_EQ(differ, 0u) << pa.channels[c].name << ": texels that differ";
+    }
+  }
+  EXPECT_EQ(a.viewProj, b.viewProj);
+  EXPECT_EQ(a.lightViewProj, b.lightViewProj);
+}
+
+// The channels' textures, for checking what a dump left out.
+std::set<std::string> dumpedTextures(const ExrDump& d) {
+  std::set<std::string> t;
+  for (const ExrPart& p : d.parts)
+    for (const ExrChannel& c : p.channels) t.insert(c.name.substr(0, c.name.rfind('.')));
+  return t;
+}
+
+// `tour --dump-exr --frame N` draws frame N alone: it must dump what the whole run, frames 0 to N,
+// drew at N. Here a run of a two-stop tour of the test room at 10 frames a second, checked at a
+// flight and at a dwell whose effects are switched off after frames that had them on (the map and
+// the bloom then hold an earlier frame's contents, which the dump must leave out: a frame drawn
+// alone has none).
+TEST_F(Dump, ATourFrameDrawnAloneIsTheWholeRunsFrame) {
+  const char* text = R"(stop near
+  label near
+  eye 2 1.5 2.5
+  look 0 0.5 0
+  dwell 1
+  travel 1
+stop far
+  label far
+  eye -2.5 1.2 2
+  look 0.5 0.4 0
+  set shadows off
+  compare bloom
+  dwell 1
+  travel 1
+)";
+  Tour tour;
+  std::string error;
+  ASSERT_TRUE(parseTour(text, "test", kEffectNames, tour, error)) << error;
+  const TourPath path(tour);
+  Scene scene = makeTestScene();
+  Renderer run(gl::Profiler::Mode::CpuSync);
+  int checked = 0;
+  for (int f = 0; f <= 35; ++f) {
+    const double t = f / 10.0;
+    const FrameInputs inputs = drawTourFrame(run, scene, path, t, DW, DH);
+    if (f != 15 && f != 22 && f != 35) continue;  // flying to far, far without shadows and bloom, flying back
+    SCOPED_TRACE("frame " + std::to_string(f));
+    const ExrDump whole = gatherExrDump(run.graph, inputs, f);
+    Renderer alone(gl::Profiler::Mode::CpuSync);
+    const ExrDump single = gatherExrDump(alone.graph, drawTourFrame(alone, scene, path, t, DW, DH), f);
+    expectSameDump(whole, single);
+    const std::set<std::string> textures = dumpedTextures(whole);
+    EXPECT_TRUE(textures.count("GBuffer.Depth") && textures.count("Lighting.HDR"));
+    EXPECT_EQ(textures.count("Shadow.Depth") + textures.count("Bloom.BlurV"), f == 22 ? 0u : 2u) << "switched off: not this frame's";
+    ++checked;
+  }
+  EXPECT_EQ(checked, 3);
+}
+
+#ifdef EDELWEISS_ASSET_DIR
+// The same on the museum's own tour, where the raptor is animated and casts its shadow over the
+// map's static copy: frames every 2 s of the loop, checked in the first halves of the shadows,
+// bloom and animation comparisons (the effect off after frames with it on) and in a flight.
+TEST_F(Dump, AMuseumTourFrameDrawnAloneIsTheWholeRunsFrame) {
+  SceneData data;
+  std::string error;
+  ASSERT_TRUE(loadGltfScene(std::filesystem::path(EDELWEISS_ASSET_DIR) / "museum.gltf", {}, data, error)) << error;
+  Scene museum = makeScene(std::move(data), "museum");
+  Tour tour;
+  ASSERT_TRUE(loadTour(EDELWEISS_TOUR_FILE, kEffectNames, tour, error)) << error;
+  const TourPath path(tour);
+  const auto stop = [&](const char* name) {
+    for (size_t k = 0; k < tour.stops.size(); ++k)
+      if (tour.stops[k].name == name) return k;
+    ADD_FAILURE() << "no stop " << name;
+    return size_t{0};
+  };
+  std::map<double, std::string> checks;
+  for (const char* name : {"shadows", "bloom", "animation"})
+    checks[path.dwellStart(stop(name)) + 0.25 * tour.stops[stop(name)].dwell] = name;  // its effect off
+  checks[path.dwellStart(stop("aniso")) - 1.0] = "flying to aniso";
+  std::map<double, std::string> frames = checks;
+  for (double t = 0.0; t < checks.rbegin()->first; t += 2.0) frames.emplace(t, "");
+  Renderer run(gl::Profiler::Mode::CpuSync);
+  for (const auto& [t, what] : frames) {
+    const FrameInputs inputs = drawTourFrame(run, museum, path, t, DW, DH);
+    if (what.empty()) continue;
+    SCOPED_TRACE(what);
+    const ExrDump whole = gatherExrDump(run.graph, inputs, 0);
+    Renderer alone(gl::Profiler::Mode::CpuSync);
+    expectSameDump(whole, gatherExrDump(alone.graph, drawTourFrame(alone, museum, path, t, DW, DH), 0));
+    const std::set<std::string> textures = dumpedTextures(whole);
+    if (what == "shadows") EXPECT_FALSE(textures.count("Shadow.Depth") || textures.count("Shadow.Static"));
+    if (what == "bloom") EXPECT_FALSE(textures.count("Bloom.BlurV"));
+  }
+}
+#endif
 
 }  // namespace
 }  // namespace ew

@@ -1,0 +1,42 @@
+# `edelweiss tour --dump-exr OUT --frame FRAME` of the test room along TOUR at --fps 10: OUT holds
+# frame_NNNNN.exr and nothing else (no PNG, no video, no temporary file), and OpenEXR's exrheader
+# reads in every part's header the frame FRAME, the stop STOP the tour is at or flying to, its
+# PHASE (dwell or flight) and its time SECONDS.
+file(REMOVE_RECURSE "${OUT}")
+file(MAKE_DIRECTORY "${OUT}")
+execute_process(COMMAND ${EXE} --headless --gl-debug --width 64 --height 36 --scene test-room tour --tour ${TOUR} --fps 10
+                        --dump-exr ${OUT} --frame ${FRAME}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "edelweiss tour --dump-exr failed (${rc}):\n${out}\n${err}")
+endif()
+string(LENGTH "${FRAME}" n)
+math(EXPR pad "5 - ${n}")
+string(REPEAT "0" ${pad} zeros)
+set(exr "${OUT}/frame_${zeros}${FRAME}.exr")
+file(GLOB written LIST_DIRECTORIES true "${OUT}/*" "${OUT}/.*")
+if(NOT written STREQUAL exr)
+  message(FATAL_ERROR "expected ${exr} alone, found: ${written}\n${err}")
+endif()
+if(NOT err MATCHES "wrote [^\n]*frame_${zeros}${FRAME}.exr")
+  message(FATAL_ERROR "no 'wrote' line:\n${err}")
+endif()
+execute_process(COMMAND ${EXRHEADER} ${exr} RESULT_VARIABLE rc OUTPUT_VARIABLE header ERROR_VARIABLE herr)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "exrheader cannot read ${exr} (${rc}):\n${herr}")
+endif()
+string(REGEX MATCHALL " part [0-9]+:" parts "${header}")
+list(LENGTH parts nparts)
+if(nparts LESS 2)
+  message(FATAL_ERROR "expected a frame part and a Shadow part:\n${header}")
+endif()
+string(REPLACE "." "\\." seconds "${SECONDS}")
+set(expect "frame \\(type int\\): ${FRAME}\n" "tourStop \\(type string\\): \"${STOP}\"\n"
+           "tourPhase \\(type string\\): \"${PHASE}\"\n" "tourTime \\(type double\\): ${seconds}\n")
+foreach(e IN LISTS expect)
+  string(REGEX MATCHALL "${e}" found "${header}")
+  list(LENGTH found nfound)
+  if(NOT nfound EQUAL nparts)
+    message(FATAL_ERROR "'${e}' in ${nfound} of the ${nparts} parts' headers:\n${header}")
+  endif()
+endforeach()
