@@ -59,13 +59,12 @@ DebugViewPass::DebugViewPass() : viridis_(lutTexture("viridis", "DebugView.Virid
 }
 
 const DebugViewPass::Variant& DebugViewPass::variant(ViewMode mode, Draw draw) {
-  const int key = static_cast<int>(mode) * 3 + static_cast<int>(draw);
-  if (auto it = variants_.find(key); it != variants_.end()) return it->second;
+  if (auto it = variants_.find({mode, draw}); it != variants_.end()) return it->second;
   const bool bar = draw == Draw::Bar;
   const std::string defines = "#define VIEW_MODE " + std::to_string(static_cast<int>(mode)) + "\n#define VIEW_BAR " + (bar ? "1" : "0") +
                               "\n#define VIEW_ONE_TAP " + (draw == Draw::OneTap ? "1" : "0") + "\n";
-  gl::Program p = buildProgram("DebugView.Program." + std::to_string(key),
-                               {{GL_VERTEX_SHADER, "common/fullscreen.vert"}, {GL_FRAGMENT_SHADER, "debug_views/view.frag"}}, defines);
+  const std::string label = "DebugView.Program." + std::to_string(static_cast<int>(mode)) + (bar ? ".Bar" : draw == Draw::OneTap ? ".OneTap" : "");
+  gl::Program p = buildProgram(label, {{GL_VERTEX_SHADER, "common/fullscreen.vert"}, {GL_FRAGMENT_SHADER, "debug_views/view.frag"}}, defines);
   Variant v{std::move(p), 0};
   v.rect = requireUniform(v.program, "u_rect");
   // The uniforms each variant's mapping reads (view.frag's mapTexel and bar); the others are
@@ -77,7 +76,7 @@ const DebugViewPass::Variant& DebugViewPass::variant(ViewMode mode, Draw draw) {
   if (!bar && mode == ViewMode::Component) v.component = requireUniform(v.program, "u_component");
   if (!bar && mode == ViewMode::Linear) v.planes = requireUniform(v.program, "u_planes");
   if (!bar && mode == ViewMode::Luminance) v.reference = requireUniform(v.program, "u_reference");
-  return variants_.emplace(key, std::move(v)).first->second;
+  return variants_.emplace(std::make_pair(mode, draw), std::move(v)).first->second;
 }
 
 ViewRange DebugViewPass::range(const RenderGraph& graph, const FrameInputs& frame, const ViewSpec& v) const {

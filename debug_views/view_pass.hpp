@@ -57,7 +57,7 @@ private:
     GLint component = -1, scale = -1, range = -1, planes = -1, reference = -1;  // where it uses them
   };
   const Variant& variant(ViewMode mode, Draw draw);
-  std::map<int, Variant> variants_;
+  std::map<std::pair<ViewMode, Draw>, Variant> variants_;
   gl::Texture viridis_, turbo_;
   FullscreenTriangle triangle_{"DebugView.Triangle"};
   std::vector<glm::ivec4> rects_, bars_;
