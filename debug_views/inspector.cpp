@@ -109,7 +109,8 @@ void Inspector::panel() {
   if (ImGui::BeginCombo("view", preview.c_str())) {
     for (int i = -1; i < static_cast<int>(names_.size()); ++i) {
       const std::string& name = i < 0 ? std::string("final image") : names_[static_cast<size_t>(i)];
-      if (ImGui::Selectable(name.c_str(), i == state_.index(names_) && (i >= 0 || state_.view.empty()))) state_.choose(names_, i);
+      const bool selected = i < 0 ? state_.view.empty() : i == state_.index(names_);
+      if (ImGui::Selectable(name.c_str(), selected)) state_.choose(names_, i);
     }
     ImGui::EndCombo();
   }

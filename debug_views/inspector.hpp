@@ -1,7 +1,7 @@
 // What the executable uses of debug_views/: the chosen debug view (one, split beside the final
 // image, or the grid of all), hooked into the renderer after Tonemap; the window's keys and the
 // view chooser in its panel; the pixel probe under the mouse; EXR dumps. It fills the overlay's
-// lines (the view, its keys, the probe), its panel and its labels (names, colour-bar numbers).
+// lines (the keys, the probe), its panel (the view) and its labels (names, colour-bar numbers).
 // Keys (on press; 1-9, Escape, Space and the arrows belong to the tour): V / Shift+V next /
 // previous view (then none), G grid, C split (view beside the final image), P probe under the
 // mouse, X dump an EXR into the current directory. The panel's list, grid and split boxes and

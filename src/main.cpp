@@ -287,11 +287,11 @@ int run(const std::string& command, const Options& o) {
     const std::filesystem::path out = o.out.empty() ? "sheet.png" : o.out;
     if (!ew::writeImage(out, ew::tileImages(tiles, o.columns), error)) throw std::runtime_error(error);
     std::fprintf(stderr, "edelweiss: wrote %s (%zu stops)\n", out.c_str(), tiles.size());
-  } else if (tourDump) {  // frame --frame of the headless tour into DIR/frame_NNNNN.exr
+  } else if (tourDump) {  // frame N (--frame) of the headless tour into DIR/frame_NNNNN.exr
     // Frame N alone, at its time and pose: nothing of a frame depends on the frames before it (the
     // animation is a function of the clock, the shadow map's static copy is redrawn whenever
     // what it holds changes, and the dump leaves out the textures this frame did not draw), so it
-    // is the frame the whole run would have drawn (DumpTourFrame in the GL tests checks).
+    // is the frame the whole run would have drawn (Dump.ATourFrameDrawnAloneIsTheWholeRunsFrame).
     info.details = false;
     const size_t f = static_cast<size_t>(o.dumpFrame);
     const ew::TourPose pose = tourPath->at(times[f]);
