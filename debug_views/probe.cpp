@@ -1,5 +1,7 @@
 #include "debug_views/probe.hpp"
 
+#include "common/bindings.h"
+
 #include <cstdio>
 #include <stdexcept>
 
@@ -39,9 +41,11 @@ nlohmann::json probePixel(const RenderGraph& graph, const FrameInputs& frame, co
     const TexId id{i};
     const std::string& name = graph.name(id);
     const glm::ivec2 s = graph.size(id);
-    const bool full = s == glm::ivec2(w, h), half = s == glm::ivec2((w + 1) / 2, (h + 1) / 2);
-    if (drawnAfterViews(name) || !(full || half)) continue;
-    const glm::ivec2 t = full ? p : p / 2;
+    // The frame's size, or Bloom's (a texel per BLOOM_DOWNSAMPLE pixels, the size rounded up).
+    const int k = BLOOM_DOWNSAMPLE;
+    const bool full = s == glm::ivec2(w, h), bloom = s == glm::ivec2((w + k - 1) / k, (h + k - 1) / k);
+    if (drawnAfterViews(name) || !(full || bloom)) continue;
+    const glm::ivec2 t = full ? p : p / k;
     const glm::vec4 v = texel(graph, id, t);
     buffers[name] = {{"texel", {t.x, s.y - 1 - t.y}}, {"value", vec(&v[0], exrComponents(graph.format(id)).size())}};
   }

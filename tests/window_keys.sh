@@ -16,7 +16,14 @@ if [[ ${3:-} == inside ]]; then
     press space
     grep -q "paused at" "$log" && break
   done
-  for key in Right Right Left space Escape; do press "$key"; done
+  # Each key waits for the line it prints, so that a slow frame on a loaded machine cannot merge
+  # two taps of the same key into one.
+  for key in Right Right Left space; do
+    lines=$(wc -l < "$log")
+    press "$key"
+    for ((i = 0; i < 600 && $(wc -l < "$log") == lines; ++i)); do sleep 0.1; done
+  done
+  press Escape
   wait "$pid"
   exit
 fi

@@ -29,6 +29,7 @@
 #include "gl_test.hpp"
 #include "file_io.hpp"
 #include "image_io.hpp"
+#include "bloom.hpp"
 #include "lighting.hpp"
 #include "renderer.hpp"
 #include "scene_reference.hpp"
@@ -297,6 +298,10 @@ TEST_F(DebugViews, ProbeReportsTheBuffersAndTheLightingPassesShadowLookup) {
   const TexId hdr = lighting.add(graph, g, shadow, frame);
   const auto hdrValues = graph.readRGBA(hdr), depth = graph.readRGBA(g.depth), normal = graph.readRGBA(g.normal);
   const auto albedo = graph.readRGBA(g.albedo), spec = graph.readRGBA(g.specular);
+  BloomPass bloom;  // a quarter of the frame: the probe reads the texel its pixel falls in
+  const TexId glow = bloom.add(graph, hdr).blurV;
+  const auto glowValues = graph.readRGBA(glow);
+  const int glowWidth = graph.size(glow).x;
   int inside = 0, partial = 0;
   for (int y = 0; y < H; y += 3)
     for (int x = 0; x < W; x += 2) {
@@ -307,6 +312,8 @@ TEST_F(DebugViews, ProbeReportsTheBuffersAndTheLightingPassesShadowLookup) {
       for (int c = 0; c < 4; ++c) {
         ASSERT_EQ(j["buffers"]["GBuffer.Albedo"]["value"][c].get<float>(), albedo[i * 4 + c]);
         ASSERT_EQ(j["buffers"]["Lighting.HDR"]["value"][c].get<float>(), hdrValues[i * 4 + c]);
+        const size_t b = static_cast<size_t>(p.y / BLOOM_DOWNSAMPLE) * glowWidth + p.x / BLOOM_DOWNSAMPLE;
+        ASSERT_EQ(j.at("buffers").at("Bloom.BlurV").at("value").at(c).get<float>(), glowValues[b * 4 + c]);
       }
       ASSERT_EQ(j["buffers"]["GBuffer.Specular"]["value"].size(), 2u);
       if (depth[i] >= 1.0f) {
