@@ -17,11 +17,17 @@ if [[ ${3:-} == inside ]]; then
     grep -q "paused at" "$log" && break
   done
   # Each key waits for the line it prints, so that a slow frame on a loaded machine cannot merge
-  # two taps of the same key into one.
+  # two taps of the same key into one. Under ctest -j2 a tap was lost now and then (one run in
+  # three; not understood: sticky keys should keep it), so a key without its line after 10 s is
+  # pressed once more; no frame takes 10 s here, so this cannot act twice.
   for key in Right Right Left space; do
     lines=$(wc -l < "$log")
-    press "$key"
-    for ((i = 0; i < 600 && $(wc -l < "$log") == lines; ++i)); do sleep 0.1; done
+    for attempt in 1 2; do
+      press "$key"
+      for ((i = 0; i < 100 && $(wc -l < "$log") == lines; ++i)); do sleep 0.1; done
+      (( $(wc -l < "$log") > lines )) && break
+      echo "no line after '$key', pressing it again" >&2
+    done
   done
   press Escape
   wait "$pid"
