@@ -118,6 +118,10 @@ cli_fails(names_a_bad_scene "--scene nowhere: not a scene name \\(museum, test-r
           ARGS --headless --width 32 --height 18 --scene nowhere frame)
 cli_fails(names_an_unknown_effect "unknown effect 'glow' \\(normal-map, specular-map, parallax, pom, aniso, culling, animation, bloom, shadows\\)"
           ARGS --headless --width 32 --height 18 --disable glow frame)
+if(EDELWEISS_BAKE_ASSETS)  # the contact sheet: one labelled frame per tour stop of the museum
+  cli_expect(writes_a_contact_sheet ARGS --headless --width 64 --height 36 sheet --out ${CMAKE_CURRENT_BINARY_DIR}/cli_sheet.png
+             EXPECT "wrote [^\n]*cli_sheet.png \\(10 stops\\)")
+endif()
 # Inspecting a frame (debug_views/): a grid of every view, the probe's JSON and an EXR dump that
 # OpenEXR's own exrinfo reads with its three parts; a bad view name and a missing dump directory.
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli_dump)
