@@ -44,7 +44,7 @@ nlohmann::json probePixel(const RenderGraph& graph, const FrameInputs& frame, co
     // The frame's size, or Bloom's (a texel per BLOOM_DOWNSAMPLE pixels, the size rounded up).
     const int k = BLOOM_DOWNSAMPLE;
     const bool full = s == glm::ivec2(w, h), bloom = s == glm::ivec2((w + k - 1) / k, (h + k - 1) / k);
-    if (drawnAfterViews(name) || !(full || bloom)) continue;
+    if (drawnAfterViews(name) || !graph.declaredThisFrame(id) || !(full || bloom)) continue;  // not an earlier frame's
     const glm::ivec2 t = full ? p : p / k;
     const glm::vec4 v = texel(graph, id, t);
     buffers[name] = {{"texel", {t.x, s.y - 1 - t.y}}, {"value", vec(&v[0], exrComponents(graph.format(id)).size())}};

@@ -490,6 +490,22 @@ TEST_F(Dump, AFailedWriteLeavesNoFile) {
 // view beside the final image, the grid of every view, or the final image itself.
 class DebugViewsInspector : public Dump {};
 
+// An effect switched off leaves its textures in the graph with an earlier frame's contents: the
+// probe leaves them out, as the dump does.
+TEST_F(DebugViewsInspector, TheProbeLeavesOutWhatThisFrameDidNotDraw) {
+  Scene scene = makeTestScene();
+  Renderer renderer(gl::Profiler::Mode::CpuSync);
+  const auto probe = [&] {
+    renderer.render(scene, scene.camera, DW, DH, nullptr);
+    return probePixel(renderer.graph, makeFrameInputs(scene, scene.camera, DW, DH), renderer.lighting.settings, DW / 2, DH / 2);
+  };
+  EXPECT_TRUE(probe()["buffers"].contains("Bloom.BlurV"));
+  renderer.effects.bloom = false;
+  const nlohmann::json j = probe();
+  EXPECT_FALSE(j["buffers"].contains("Bloom.BlurV"));
+  EXPECT_TRUE(j["buffers"].contains("Lighting.HDR"));
+}
+
 TEST_F(DebugViewsInspector, ShowsWhatItsStateSays) {
   Scene scene = makeTestScene();
   Renderer renderer(gl::Profiler::Mode::CpuSync);
