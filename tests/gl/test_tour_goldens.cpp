@@ -63,10 +63,9 @@ protected:
   static constexpr int W = 320, H = 180;
   Shot shoot(const std::string& stop, const char* effect, bool on) {
     const TourPath path(tour_);
-    size_t k = 0;
-    while (k < tour_.stops.size() && tour_.stops[k].name != stop) ++k;
-    EXPECT_LT(k, tour_.stops.size()) << stop;
-    const double t = path.showcase(std::min(k, tour_.stops.size() - 1));
+    const TourStop* s = tour_.find(stop);
+    EXPECT_TRUE(s) << stop;
+    const double t = path.showcase(s ? static_cast<size_t>(s - tour_.stops.data()) : 0);
     const TourPose pose = path.at(t);
     renderer_.effects = withSwitches(Effects{}, pose.switches);
     setEffect(renderer_.effects, effect, on);
