@@ -133,7 +133,9 @@ TexId Inspector::draw(RenderGraph& graph, const FrameInputs& frame, TexId ldr) {
     state_.view = current.name;
     choice_.clear();
   }
-  if (!state_.view.empty() && !findView(graph, state_.view, current, error)) state_.view.clear();  // its texture went away
+  // A view whose texture this frame did not draw (its effect switched off) stays chosen and comes
+  // back with the effect; meanwhile the final image is shown, and says why.
+  const bool absent = !state_.view.empty() && !findView(graph, state_.view, current, error);
   using Layout = ViewState::Layout;
   if (state_.view.empty() && state_.layout == Layout::Split) state_.layout = Layout::Single;
 
@@ -150,6 +152,7 @@ TexId Inspector::draw(RenderGraph& graph, const FrameInputs& frame, TexId ldr) {
   }
   // The panel (panel()) shows the view, the grid and the split; the keys are listed under it.
   if (windowed_) info_.inspect.push_back("V/Shift+V view  G grid  C split  P probe  X dump EXR");
+  if (absent && state_.layout != Layout::Grid) info_.inspect.push_back(state_.view + ": not drawn this frame (its effect is off)");
   if (probing_ && mouse_.x >= 0 && mouse_.y >= 0 && mouse_.x < graph.width() && mouse_.y < graph.height())
     for (const std::string& line : probeSummary(probePixel(graph, frame, renderer_.lighting.settings, mouse_.x, mouse_.y)))
       info_.inspect.push_back(line);
@@ -157,7 +160,7 @@ TexId Inspector::draw(RenderGraph& graph, const FrameInputs& frame, TexId ldr) {
   std::vector<ViewCell> cells;
   if (state_.layout == Layout::Grid) {
     for (const ViewSpec& v : views) cells.push_back({v, {}, {}});
-  } else if (!state_.view.empty()) {
+  } else if (!state_.view.empty() && !absent) {
     cells.push_back({current, {}, {}});
     for (const GBufferChannel& ch : kGBufferChannels)
       if (current.resource == ch.name) cells.back().caption = std::string(" (") + ch.contents + ")";
@@ -173,6 +176,7 @@ TexId Inspector::draw(RenderGraph& graph, const FrameInputs& frame, TexId ldr) {
   }
   // Headless, a view is the picture: the stats box would cover it (the window keeps it: keys).
   if (!windowed_ && !cells.empty()) info_.details = false;
+  viewShown_ = !cells.empty();
   if (cells.empty()) return ldr;
   for (ViewCell& c : cells) c.range = pass_.range(graph, frame, c.view);
   const TexId out = pass_.add(graph, cells);

@@ -69,6 +69,8 @@ public:
   ViewState& state() { return state_; }
   // The names the panel lists: the last frame's views.
   const std::vector<std::string>& names() const { return names_; }
+  // Whether the last frame showed a view (alone, split or the grid) rather than the final image.
+  bool viewShown() const { return viewShown_; }
 
 private:
   TexId draw(RenderGraph& graph, const FrameInputs& frame, TexId ldr);
@@ -78,6 +80,7 @@ private:
   bool windowed_;
   DebugViewPass pass_;
   ViewState state_;
+  bool viewShown_ = false;
   std::vector<std::string> names_;
   std::string choice_;       // as select() was given it, resolved at the next draw
   bool probing_ = false, dumpRequested_ = false;

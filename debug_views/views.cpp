@@ -67,7 +67,8 @@ std::vector<ViewSpec> listViews(const RenderGraph& graph) {
   std::vector<ViewSpec> out;
   for (uint32_t i = 0; i < graph.count(); ++i) {
     const std::string& name = graph.name(TexId{i});
-    if (drawnAfterViews(name)) continue;
+    // Not this frame's: an effect switched off leaves its textures in the graph, stale.
+    if (drawnAfterViews(name) || !graph.declaredThisFrame(TexId{i})) continue;
     std::vector<ViewSpec> mine;
     const std::string modes = modesOf(name, graph.format(TexId{i}));
     size_t at = 0;
@@ -93,7 +94,8 @@ bool findView(const RenderGraph& graph, std::string_view name, ViewSpec& view, s
   const size_t colon = name.find(':');
   if (colon != std::string_view::npos) {
     const std::string resource(name.substr(0, colon));
-    if (graph.find(resource).valid() && !drawnAfterViews(resource) && parseMode(name.substr(colon + 1), resource, view)) {
+    const TexId id = graph.find(resource);
+    if (id.valid() && graph.declaredThisFrame(id) && !drawnAfterViews(resource) && parseMode(name.substr(colon + 1), resource, view)) {
       view.name = std::string(name);
       return true;
     }

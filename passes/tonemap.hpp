@@ -10,7 +10,9 @@ namespace ew {
 
 struct TonemapSettings {
   float exposure = 1.0f;
-  float bloomStrength = 1.0f;  // the glow adds as much light again as the part above the threshold
+  // The glow adds three times the light above the bloom threshold: at 1, a person hardly told the
+  // tour's bloom stop on from off at full frame (1% of its pixels more than 8 levels apart; 4.5% at 3).
+  float bloomStrength = 3.0f;
   Tonemap op = Tonemap::Aces;
 };
 

@@ -188,6 +188,17 @@ int run(const std::string& command, const Options& o) {
                              " has " + std::to_string(times.size()) + " frames at --fps " + std::to_string(o.fps) + ", 0 to " +
                              std::to_string(times.size() - 1));
 
+  // The headless tour's directory, made before the scene loads when the run is known to need it,
+  // so a bad --out costs no waiting.
+  const auto tourOutDir = [&] {
+    const std::filesystem::path dir = o.out.empty() ? "tour" : o.out;
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (!std::filesystem::is_directory(dir)) throw std::runtime_error("--out " + dir.string() + ": cannot create the directory");
+    return dir;
+  };
+  if (command == "tour" && !tourDump && (o.headless || !o.out.empty())) tourOutDir();
+
   ew::gl::ContextOptions co;
   co.headless = o.headless || command == "sheet" || tourDump;
   co.debug = o.glDebug;
@@ -209,6 +220,15 @@ int run(const std::string& command, const Options& o) {
   if (!o.model.empty()) placeModel(scene, o.model);
   if (o.eye.size() == 3) scene.camera.position = {o.eye[0], o.eye[1], o.eye[2]};
   if (o.look.size() == 3) scene.camera.target = {o.look[0], o.look[1], o.look[2]};
+  // A tour that strays outside a closed room (its shell casts no shadow) or into an object still
+  // plays, as a user may want such a view; one line names each stop or flight where it does.
+  if (tourPath && std::any_of(scene.items.begin(), scene.items.end(), [](const ew::DrawItem& i) { return !i.castsShadow; })) {
+    std::vector<glm::vec4> spheres;
+    for (const ew::DrawItem& item : scene.items)
+      if (item.castsShadow) spheres.emplace_back(ew::worldBounds(item).center, ew::worldBounds(item).radius);
+    for (const std::string& line : ew::strayingPoses(tour, *tourPath, scene.room.min, scene.room.max, spheres, 0.1f))
+      std::fprintf(stderr, "edelweiss: warning: %s: %s\n", o.tour.c_str(), line.c_str());
+  }
   ew::Ui ui(context->window());
   ew::UiInfo info;
   info.title = scene.name;
@@ -239,10 +259,14 @@ int run(const std::string& command, const Options& o) {
               (i + 1 < std::size(ew::kEffectNames) ? "  " : "");
     if (windowed) info.lines.push_back(keys);
   };
-  bool countsShown = true;  // the sheet shows only the labels
+  // Headless, the tour's frames and the sheet show the counts only at the stops that say `counts`
+  // (they would cover much of a small frame), and a debug view none (it is the picture); the
+  // window always.
+  bool countsShown = true;
   const auto frame = [&](const ew::Camera& camera, int w, int h, float dt, double seconds) {
     const auto overlay = [&] {
-      if (countsShown) describe();
+      if (countsShown && (windowed || !inspector.viewShown())) describe();
+      else info.lines.clear();
       return ui.build(info, w, h, dt);
     };
     return o.overlay ? renderer.render(scene, camera, w, h, overlay, seconds) : renderer.render(scene, camera, w, h, nullptr, seconds);
@@ -252,6 +276,7 @@ int run(const std::string& command, const Options& o) {
     info.label = pose.label;
     inspector.tour = {tour.stops[static_cast<size_t>(pose.stop)].name, pose.dwelling, t};
     info.labelAlpha = pose.labelAlpha;
+    countsShown = windowed || pose.counts;
     return frame(tourCamera(scene, pose), w, h, dt, t);
   };
 
@@ -277,7 +302,6 @@ int run(const std::string& command, const Options& o) {
     if (!o.dumpExr.empty()) std::fprintf(stderr, "edelweiss: wrote %s\n", inspector.dumpExr(ew::exrDumpPath(o.dumpExr, frames - 1, ""), frames - 1).c_str());
   } else if (command == "sheet") {  // one labelled frame per stop, where its effect shows (switched on)
     info.details = false;
-    countsShown = false;
     std::vector<ew::Image8> tiles;
     for (size_t k : stops) {
       const double t = tourPath->showcase(k);
@@ -303,10 +327,8 @@ int run(const std::string& command, const Options& o) {
     std::fprintf(stderr, "edelweiss: wrote %s\n", inspector.dumpExr(ew::exrDumpPath(o.dumpExr, number, ""), number).c_str());
   } else if (!windowed) {  // headless tour: numbered PNGs at a fixed step, then an MP4
     info.details = false;  // the per-pass times would cover a small frame; --stats prints them
-    const std::filesystem::path dir = o.out.empty() ? "tour" : o.out;
+    const std::filesystem::path dir = tourOutDir();
     std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (!std::filesystem::is_directory(dir)) throw std::runtime_error(dir.string() + ": cannot create the directory");
     for (const auto& entry : std::filesystem::directory_iterator(dir))  // a longer run's frames would join the video
       if (entry.path().filename().string().starts_with("frame_") && entry.path().extension() == ".png") std::filesystem::remove(entry.path(), ec);
     const bool tty = isatty(fileno(stderr));

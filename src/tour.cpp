@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cctype>
+#include <cstdio>
 #include <map>
 #include <set>
 
@@ -117,8 +118,12 @@ public:
       once();
       expectCount(t, 1, "an effect");
       s.compare = effectName(t[1]);
+    } else if (key == "counts") {
+      once();
+      expectCount(t, 0, "nothing");
+      s.counts = true;
     } else {
-      fail(t[0].column, "unknown statement '" + std::string(key) + "' (stop, label, eye, look, turn, via, dwell, travel, set, compare)");
+      fail(t[0].column, "unknown statement '" + std::string(key) + "' (stop, label, eye, look, turn, via, dwell, travel, set, compare, counts)");
     }
   }
 
@@ -299,6 +304,7 @@ TourPose TourPath::at(double seconds) const {
     pose.eye = s.eye;
     pose.look = s.turn ? mix(s.look, *s.turn, smoothstep(local / s.dwell)) : s.look;
     pose.switches = s.switches;
+    pose.counts = s.counts;
     double phase = local, length = s.dwell;
     pose.label = s.label;
     if (!s.compare.empty()) {  // two halves, each with its own fade
@@ -319,6 +325,32 @@ TourPose TourPath::at(double seconds) const {
   pose.eye = flightPosition(flights_[next], fraction);
   pose.look = mix(s.turn ? *s.turn : s.look, to.look, smoothstep(fraction));
   return pose;
+}
+
+std::vector<std::string> strayingPoses(const Tour& tour, const TourPath& path, glm::vec3 lo, glm::vec3 hi,
+                                       std::span<const glm::vec4> spheres, float margin) {
+  std::vector<std::string> lines;
+  std::set<std::pair<int, bool>> told;  // (stop, dwelling): one line each
+  const auto fmt = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.2f", v);
+    return std::string(b);
+  };
+  const int samples = static_cast<int>(std::ceil(path.duration() * 240.0));
+  for (int k = 0; k < samples; ++k) {
+    const double t = k / 240.0;
+    const TourPose pose = path.at(t);
+    const glm::vec3 e = pose.eye;
+    std::string what;
+    if (!glm::all(glm::greaterThan(e, lo + margin)) || !glm::all(glm::lessThan(e, hi - margin))) what = "outside the room";
+    for (size_t i = 0; i < spheres.size() && what.empty(); ++i)
+      if (glm::length(e - glm::vec3(spheres[i])) <= spheres[i].w + margin) what = "inside object " + std::to_string(i) + "'s bounding sphere";
+    if (what.empty() || !told.insert({pose.stop, pose.dwelling}).second) continue;
+    const std::string& name = tour.stops[static_cast<size_t>(pose.stop)].name;
+    lines.push_back((pose.dwelling ? "stop '" + name + "'" : "the flight to stop '" + name + "'") + " puts the eye " + what + " at " +
+                    fmt(t) + " s (" + fmt(e.x) + " " + fmt(e.y) + " " + fmt(e.z) + ")");
+  }
+  return lines;
 }
 
 }  // namespace ew

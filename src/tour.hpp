@@ -21,6 +21,9 @@
 //                          flight back from the last stop)
 //   set EFFECT on|off      a switch during this stop's dwell (the others as the user set them)
 //   compare EFFECT         the dwell's first half with EFFECT off, the second with it on
+//   counts                 the overlay shows the drawn and culled instances, the draw calls and the
+//                          texture memory during the dwell (the window shows them everywhere; the
+//                          headless tour and the contact sheet only here, where they are the effect)
 #pragma once
 #include <glm/glm.hpp>
 
@@ -42,6 +45,7 @@ struct TourStop {
   double dwell = 5.0, travel = 4.0;
   std::vector<std::pair<std::string, bool>> switches;  // in file order
   std::string compare;                                 // empty: none
+  bool counts = false;
 };
 
 struct Tour {
@@ -62,8 +66,18 @@ struct TourPose {
   bool dwelling = false;
   std::string label;      // with ": off" / ": on" during a comparison
   float labelAlpha = 0.0f;
+  bool counts = false;    // dwelling at a stop that shows the counts
   std::vector<std::pair<std::string, bool>> switches;  // to apply on top of the user's
 };
+
+class TourPath;
+
+// Where the camera leaves the box [lo, hi] shrunk by `margin`, or comes within `margin` of a
+// sphere (xyz its centre, w its radius): one line for the first such moment of each dwell and
+// flight that does, naming the stop, the time and the eye; none when the path keeps to the room.
+// Sampled at 240 Hz.
+std::vector<std::string> strayingPoses(const Tour& tour, const TourPath& path, glm::vec3 lo, glm::vec3 hi,
+                                       std::span<const glm::vec4> spheres, float margin);
 
 class TourPath {
 public:

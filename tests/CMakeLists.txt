@@ -167,6 +167,10 @@ function(cli_tour name frames)
 endfunction()
 cli_tour(tour_writes_frames_and_a_video 4)
 cli_tour(tour_renders_one_stop 3 ARGS --stop bloom --fps 10)
+cli_tour(tour_warns_of_an_eye_outside_the_room 2 ARGS --tour ${CMAKE_CURRENT_SOURCE_DIR}/data/stray_tour.txt
+         EXPECT "warning: [^\n]*stray_tour.txt: stop 'outside' puts the eye outside the room at 2.00 s \\(-2.50 1.20 9.00\\)")
+cli_fails(tour_names_an_out_it_cannot_make "^edelweiss: --out /proc/edelweiss-tour: cannot create the directory"
+          ARGS --headless --scene test-room tour --out /proc/edelweiss-tour)
 cli_tour(tour_goes_on_headless_without_a_display 2 ENV DISPLAY=:4711
          EXPECT "no display answers at DISPLAY=:4711 \\(glfwInit failed\\); going on headless")
 cli_fails(names_a_bad_tour_line "bad_tour.txt:5:11: 'look' needs 3 numbers, found 2 values"

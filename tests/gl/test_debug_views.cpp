@@ -10,6 +10,7 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imageio.h>
 #include <Imath/half.h>
+#include <imgui.h>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <sys/resource.h>
@@ -47,12 +48,18 @@ class DebugViews : public test::GlTest {
 protected:
   void SetUp() override {
     test::GlTest::SetUp();
-    graph.setFrameSize(W, H);
+    fill(W, H);
+    frame = test::syntheticFrame(W, H);
+  }
+
+  // A frame of w x h with random buffers (every texture declared in it: the views list only those).
+  void fill(int w, int h) {
+    graph.setFrameSize(w, h);
     std::mt19937 rng(7);
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
     for (const auto& c : kGBufferChannels) g.channel(c.name) = graph.texture(c.name, {c.format, SizeRule::Full});
-    std::vector<float> albedo(W * H * 4), normal(W * H * 4), spec(W * H * 4), depth(W * H), hdr(W * H * 4);
-    for (int i = 0; i < W * H; ++i) {
+    std::vector<float> albedo(w * h * 4), normal(w * h * 4), spec(w * h * 4), depth(w * h), hdr(w * h * 4);
+    for (int i = 0; i < w * h; ++i) {
       for (int c = 0; c < 3; ++c) albedo[i * 4 + c] = u(rng);
       albedo[i * 4 + 3] = 1;
       const glm::vec3 n = glm::normalize(glm::vec3(u(rng) - 0.5f, u(rng) - 0.3f, u(rng) - 0.5f));
@@ -70,13 +77,11 @@ protected:
     graph.upload(g.specular, spec);
     graph.upload(g.depth, depth);
     graph.upload(graph.texture("Lighting.HDR", {GL_RGBA16F, SizeRule::Full}), hdr);
-    std::vector<float> map(S * S), ldr(W * H * 4);
+    std::vector<float> map(S * S), ldr(w * h * 4);
     for (float& d : map) d = u(rng) < 0.2f ? 1.0f : 0.3f + 0.6f * u(rng);
     for (float& v : ldr) v = std::round(u(rng) * 255.0f) / 255.0f;
     graph.upload(graph.texture("Shadow.Depth", {GL_DEPTH_COMPONENT32F, SizeRule::Fixed, S, S}), map);
     graph.upload(graph.texture("Tonemap.LDR", {GL_RGBA8, SizeRule::Full}), ldr);
-
-    frame = test::syntheticFrame(W, H);
   }
 
   glm::vec4 texel(const std::vector<float>& t, TexId id, glm::ivec2 p) const {
@@ -239,7 +244,7 @@ TEST_F(DebugViews, DepthIsLinearisedWithTheProjectionsPlanes) {
 // The colour bars hold the mapping's colours from lo (left) to hi (right), and the labels name
 // the range's ends.
 TEST_F(DebugViews, ColourBarsShowTheMappingAndItsNumbers) {
-  graph.setFrameSize(640, 360);
+  fill(640, 360);
   DebugViewPass pass;
   ViewSpec v;
   std::string error;
@@ -266,7 +271,7 @@ TEST_F(DebugViews, ColourBarsShowTheMappingAndItsNumbers) {
 
 // Grid: every view, none overlapping, each at its texture's aspect; split: side by side.
 TEST_F(DebugViews, GridAndSplitLayouts) {
-  graph.setFrameSize(640, 320);  // the textures' aspect
+  fill(640, 320);  // the textures' aspect
   DebugViewPass pass;
   std::vector<ViewCell> cells;
   for (const ViewSpec& v : listViews(graph)) cells.push_back({v, pass.range(graph, frame, v), {}});
@@ -506,6 +511,37 @@ TEST_F(DebugViewsInspector, TheProbeLeavesOutWhatThisFrameDidNotDraw) {
   EXPECT_TRUE(j["buffers"].contains("Lighting.HDR"));
 }
 
+// An effect switched off leaves its textures in the graph: the list leaves them out, and a view of
+// one stays chosen, showing the final image with a line saying why, until the effect is back.
+TEST_F(DebugViewsInspector, AViewOfASwitchedOffEffectWaitsForIt) {
+  Scene scene = makeTestScene();
+  Renderer renderer(gl::Profiler::Mode::CpuSync);
+  UiInfo info;
+  Inspector inspector(renderer, info, false);
+  const auto draw = [&] { return renderer.graph.name(renderer.render(scene, scene.camera, DW, DH, nullptr)); };
+  const auto listed = [&](const std::string& n) {
+    return std::count(inspector.names().begin(), inspector.names().end(), n) == 1;
+  };
+  const auto said = [&] {
+    return std::any_of(info.inspect.begin(), info.inspect.end(), [](const std::string& l) { return l.find("not drawn this frame") != std::string::npos; });
+  };
+  inspector.select("Bloom.Bright:colour");
+  EXPECT_EQ(draw(), "Debug.View");
+  EXPECT_TRUE(listed("Bloom.Bright:colour"));
+  renderer.effects.bloom = false;
+  EXPECT_EQ(draw(), "Tonemap.LDR");
+  EXPECT_FALSE(listed("Bloom.Bright:colour"));
+  EXPECT_TRUE(listed("Lighting.HDR:luminance"));
+  EXPECT_EQ(inspector.state().view, "Bloom.Bright:colour");
+  EXPECT_TRUE(said());
+  ViewSpec v;
+  std::string error;
+  EXPECT_FALSE(findView(renderer.graph, "Bloom.BlurV:colour", v, error)) << "stale texture offered as TEXTURE:MODE";
+  renderer.effects.bloom = true;
+  EXPECT_EQ(draw(), "Debug.View");
+  EXPECT_FALSE(said());
+}
+
 TEST_F(DebugViewsInspector, ShowsWhatItsStateSays) {
   Scene scene = makeTestScene();
   Renderer renderer(gl::Profiler::Mode::CpuSync);
@@ -539,6 +575,62 @@ TEST_F(DebugViewsInspector, ShowsWhatItsStateSays) {
   for (const std::string& n : names) EXPECT_EQ(std::count(shown.begin(), shown.end(), n), 1) << n;
   inspector.state().choose(names, -1);
   EXPECT_EQ(draw(), "Tonemap.LDR");
+}
+
+// The window's panel, clicked through ImGui's own input (a headless Ui has no backend to feed it,
+// so the test sets the mouse as the GLFW backend would): the split box, then an entry of the view
+// list; the state, and the frame, follow each click.
+TEST_F(DebugViewsInspector, ThePanelsClicksChooseTheView) {
+  constexpr int PW = 1280, PH = 720;  // font scale 1: the list's popup fits below its box
+  Scene scene = makeTestScene();
+  Renderer renderer(gl::Profiler::Mode::CpuSync);
+  UiInfo info;
+  Inspector inspector(renderer, info, true);  // windowed: the panel is in the overlay
+  Ui ui(nullptr);
+  ASSERT_TRUE(info.panel);
+  const std::function<void()> panel = info.panel;
+  ImVec2 listAt, splitMin, splitMax;
+  float frameHeight = 0, lineHeight = 0, fontSize = 0;
+  info.panel = [&] {  // where the panel's widgets are, as ImGui lays them out
+    listAt = ImGui::GetCursorScreenPos();
+    frameHeight = ImGui::GetFrameHeight();
+    lineHeight = ImGui::GetTextLineHeightWithSpacing();
+    fontSize = ImGui::GetFontSize();
+    panel();
+    splitMin = ImGui::GetItemRectMin();  // the last widget: the split box
+    splitMax = ImGui::GetItemRectMax();
+  };
+  const auto draw = [&] {
+    return renderer.graph.name(renderer.render(scene, scene.camera, PW, PH, [&] { return ui.build(info, PW, PH, 1.0f / 60.0f); }));
+  };
+  const auto click = [&](ImVec2 p) {
+    ImGuiIO& io = ImGui::GetIO();
+    io.MousePos = p;
+    io.MouseDown[0] = true;
+    draw();
+    io.MouseDown[0] = false;
+    draw();
+  };
+  EXPECT_EQ(draw(), "Overlay.LDR");
+  ASSERT_GT(splitMax.x, splitMin.x);
+  const std::vector<std::string> names = inspector.names();
+  ASSERT_GE(names.size(), 10u);
+
+  click(ImVec2(0.5f * (splitMin.x + splitMax.x), 0.5f * (splitMin.y + splitMax.y)));
+  EXPECT_EQ(inspector.state().layout, ViewState::Layout::Split);
+  EXPECT_EQ(inspector.state().view, names.front()) << "split with nothing chosen shows the first view";
+  draw();
+  EXPECT_TRUE(renderer.graph.declaredThisFrame(renderer.graph.find("Debug.View")));
+
+  click(ImVec2(listAt.x + 40.0f, listAt.y + 0.5f * frameHeight));  // opens the list
+  // Its entries below the box: the final image, then the views; the popup's padding is 8 pixels.
+  const int entry = 3;  // names[2]
+  click(ImVec2(listAt.x + 40.0f, listAt.y + frameHeight + 8.0f + static_cast<float>(entry) * lineHeight + 0.5f * fontSize));
+  EXPECT_EQ(inspector.state().view, names[2]);
+  EXPECT_EQ(inspector.state().layout, ViewState::Layout::Split) << "choosing keeps the split";
+  click(ImVec2(0.5f * (splitMin.x + splitMax.x), 0.5f * (splitMin.y + splitMax.y)));
+  EXPECT_EQ(inspector.state().layout, ViewState::Layout::Single);
+  EXPECT_EQ(inspector.state().view, names[2]);
 }
 
 // One frame of a tour as `edelweiss tour` draws it (src/main.cpp's tourFrame): the stop's

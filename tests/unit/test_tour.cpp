@@ -31,6 +31,7 @@ stop second   # trailing comment
   via 3 1.5 3
   set bloom off
   compare shadows
+  counts
   dwell 4
   travel 2.5
 )";
@@ -60,6 +61,8 @@ TEST(TourParser, ReadsEveryField) {
   ASSERT_EQ(b.switches.size(), 1u);
   EXPECT_EQ(b.switches[0], std::make_pair(std::string("bloom"), false));
   EXPECT_EQ(b.compare, "shadows");
+  EXPECT_FALSE(a.counts);
+  EXPECT_TRUE(b.counts);
   EXPECT_EQ(t.find("second"), &t.stops[1]);
   EXPECT_EQ(t.find("third"), nullptr);
 }
@@ -95,7 +98,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadTour{"", "1:1: the tour has no stops"},
         BadTour{"# only a comment\n\n", "1:1: the tour has no stops"},
         BadTour{"eye 0 0 0\n", "1:1: 'eye' before the first 'stop'"},
-        BadTour{"stop a\n  eyes 1 2 3\n", "2:3: unknown statement 'eyes' (stop, label, eye, look, turn, via, dwell, travel, set, compare)"},
+        BadTour{"stop a\n  eyes 1 2 3\n", "2:3: unknown statement 'eyes' (stop, label, eye, look, turn, via, dwell, travel, set, compare, counts)"},
+        BadTour{"stop a\ncounts yes\n", "2:8: unexpected 'yes' after 'counts'"},
+        BadTour{"stop a\ncounts\ncounts\n", "3:1: 'counts' given twice in stop 'a'"},
         BadTour{"stop a\neye 1 2\n", "2:8: 'eye' needs 3 numbers, found 2 values"},
         BadTour{"stop a\neye 1 2 3 4\n", "2:11: unexpected '4' after 'eye'"},
         BadTour{"stop a\nlook 1 x 3\n", "2:8: 'x' is not a number"},
@@ -181,6 +186,9 @@ TEST(TourPath, MapsTimeToDwellsAndFlights) {
   p = path.at(7.5);
   EXPECT_EQ(p.label, "Second: on");
   EXPECT_EQ(p.switches[1], std::make_pair(std::string("shadows"), true));
+  EXPECT_TRUE(p.counts);
+  EXPECT_FALSE(path.at(1.0).counts) << "the first stop does not show the counts";
+  EXPECT_FALSE(path.at(4.2).counts) << "nor a flight";
   EXPECT_FLOAT_EQ(path.at(6.5).labelAlpha, 0.0f);  // each half fades on its own
   EXPECT_EQ(path.at(6.45).label, "Second: off");   // the switch at exactly half the dwell
   EXPECT_EQ(path.at(6.55).label, "Second: on");
@@ -277,6 +285,7 @@ TEST(MuseumTour, HasAStopPerEffectAndLastsOneToTwoMinutes) {
   for (const TourStop& s : tour.stops) compared.insert(s.compare);
   for (const char* effect : {"bloom", "shadows", "normal-map", "specular-map", "parallax", "pom", "animation", "aniso"})
     EXPECT_TRUE(compared.count(effect)) << effect;
+  for (const char* stop : {"instancing", "culling"}) EXPECT_TRUE(tour.find(stop)->counts) << stop << " shows the counts headless";
   expectContinuous(path, 1.0 / 240.0, 0.1f, 2.0f);
 }
 
@@ -303,17 +312,21 @@ TEST(MuseumTour, KeepsToTheRoomAndOutOfTheStatues) {
   ASSERT_GE(objects.size(), 13u);
   const Tour tour = museumTour();
   const TourPath path(tour);
+  std::vector<glm::vec4> spheres;
+  for (const BoundingSphere& o : objects) spheres.emplace_back(o.center, o.radius);
   const float margin = 0.1f;  // the camera's near plane is 0.05 m
-  for (double t = 0.0; t < path.duration(); t += 1.0 / 240.0) {
-    const TourPose pose = path.at(t);
-    const glm::vec3 eye = pose.eye;
-    const std::string where = (pose.dwelling ? " at stop " : " flying to stop ") + tour.stops[static_cast<size_t>(pose.stop)].name;
-    ASSERT_TRUE(glm::all(glm::greaterThan(eye, room.min + margin)) && glm::all(glm::lessThan(eye, room.max - margin)))
-        << "outside the room at " << t << " s" << where << ": " << eye.x << " " << eye.y << " " << eye.z;
-    for (size_t i = 0; i < objects.size(); ++i)
-      ASSERT_GT(glm::length(eye - objects[i].center), objects[i].radius + margin)
-          << "inside object " << i << "'s bounding sphere at " << t << " s" << where;
-  }
+  for (const std::string& line : strayingPoses(tour, path, room.min, room.max, spheres, margin)) ADD_FAILURE() << line;
+  // The check itself: a stop moved out through the wall, and one into the raptor's sphere.
+  Tour stray = tour;
+  stray.stops[2].eye.z = room.max.z + 1.0f;
+  stray.stops[4].eye = objects[0].center;
+  const std::vector<std::string> lines = strayingPoses(stray, TourPath(stray), room.min, room.max, spheres, margin);
+  ASSERT_GE(lines.size(), 2u);
+  const auto said = [&](const std::string& s) {
+    return std::any_of(lines.begin(), lines.end(), [&](const std::string& l) { return l.find(s) != std::string::npos; });
+  };
+  EXPECT_TRUE(said("stop '" + stray.stops[2].name + "' puts the eye outside the room"));
+  EXPECT_TRUE(said("stop '" + stray.stops[4].name + "' puts the eye inside object 0's bounding sphere"));
 }
 #endif
 
