@@ -281,7 +281,10 @@ int run(const std::string& command, const Options& o) {
   };
 
   if (command == "frame") {
-    const int frames = std::max(o.frames, 1);
+    // A capture is of a frame after one that made the graph's textures and framebuffers:
+    // RenderDoc 1.24 replayed a frame that creates them as another picture (the test room's
+    // G-buffer halves of flat colour), and the frame after it exactly (tools.renderdoc_capture).
+    const int frames = std::max(o.frames, capture ? 2 : 1);
     ew::TexId ldr;
     for (int i = 0; i < frames; ++i) {
       if (capture && i + 1 == frames) capture->begin();
@@ -446,7 +449,7 @@ int main(int argc, char** argv) {
 
   auto* frame = app.add_subcommand("frame", "Render frames; write the last one");
   frame->add_option("--out", o.out, "Image to write: .exr gets the linear HDR frame, other types the sRGB one");
-  frame->add_option("--capture", o.capture, "Capture the last frame into this RenderDoc .rdc file (run under RenderDoc)");
+  frame->add_option("--capture", o.capture, "Capture the last frame (at least the second) into this RenderDoc .rdc file (run under RenderDoc)");
   frame->add_option("--frames", o.frames, "How many frames to render (default 1)")->check(CLI::Range(1, 100000));
   frame->add_option("--view", o.view, "Show a debug view: a buffer (GBuffer.Normal, GBuffer.Depth:raw, ...), grid, or split:NAME");
   frame->add_option("--probe", o.probe, "Print every buffer at pixel X,Y (from the top left) as JSON")->delimiter(',')->expected(2);

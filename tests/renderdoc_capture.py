@@ -2,7 +2,8 @@
 # Captures one headless frame of the test room with RenderDoc (`frame --capture`, RenderDoc preloaded
 # as its in-app API needs) and replays the capture through RenderDoc's own Python module: every pass
 # must be a top-level marker with its name, every draw inside one, every GL object labelled, and each
-# pass's draws must write the render targets the graph names. Replay runs headless: RenderDoc's GL
+# pass's draws must write the render targets the graph names, and the replayed frame must be the one
+# the program wrote (oiiotool compares them). Replay runs headless: RenderDoc's GL
 # replay takes an EGL surfaceless context when EGL_PLATFORM=surfaceless (measured, RenderDoc 1.24).
 # Run it with Debian's python3: python3-renderdoc is built for that interpreter only.
 #   renderdoc_capture.py EDELWEISS WORKDIR [PRELOAD...]   (PRELOAD: libraries to load before RenderDoc)
@@ -15,8 +16,10 @@ except ImportError:
 
 LIBRENDERDOC = "/usr/lib/librenderdoc.so"
 PASSES = ["Shadow", "GBuffer", "Lighting", "Bloom", "Tonemap", "Overlay"]
-# What each pass's draws write (colour and depth), by the graph's names. The shadow pass draws the
-# static casters into its cache (Shadow.Static) and the moving ones into Shadow.Depth.
+# What each pass's draws (and copies) write (colour and depth), by the graph's names. The shadow pass
+# draws the static casters into its cache (Shadow.Static) when they change, copies the cache into
+# Shadow.Depth and draws the moving ones over it; in the captured frame (the second: see main.cpp)
+# the test room's casters are cached and none moves, so it only copies.
 TARGETS = {"Shadow": None, "GBuffer": {"GBuffer.Albedo", "GBuffer.Normal", "GBuffer.Specular", "GBuffer.Depth"},
            "Lighting": {"Lighting.HDR"}, "Bloom": {"Bloom.Bright", "Bloom.BlurH", "Bloom.BlurV"},
            "Tonemap": {"Tonemap.LDR"}, "Overlay": {"Overlay.LDR"}}
@@ -30,7 +33,13 @@ capture = os.path.join(work, "frame.rdc")
 if os.path.exists(capture):
     os.remove(capture)
 env = dict(os.environ, LD_PRELOAD=" ".join(preload + [LIBRENDERDOC]))
-run = subprocess.run([exe, "--headless", "--scene", "test-room", "--width", "64", "--height", "36", "frame", "--capture", capture],
+shown = os.path.join(work, "frame.png")  # the frame as the program wrote it
+replayed = os.path.join(work, "replayed.png")
+for f in (shown, replayed):
+    if os.path.exists(f):
+        os.remove(f)
+run = subprocess.run([exe, "--headless", "--scene", "test-room", "--width", "64", "--height", "36", "frame", "--capture", capture,
+                      "--out", shown],
                      env=env, capture_output=True, text=True)
 print(run.stdout + run.stderr)
 if run.returncode != 0:
@@ -71,8 +80,10 @@ for top in ctrl.GetRootActions():
             ps = ctrl.GetPipelineState()
             ids = [d.resourceId for d in ps.GetOutputTargets()] + [ps.GetDepthTarget().resourceId]
             written |= {names.get(i, str(i)) for i in ids if i != rd.ResourceId.Null()}
+        elif a.flags & rd.ActionFlags.Copy:  # the shadow pass's cached static casters, copied
+            written.add(names.get(a.copyDestination, str(a.copyDestination)))
     if not written:
-        errors.append("pass %s draws nothing" % name)
+        errors.append("pass %s writes nothing" % name)
     expected = TARGETS.get(name)
     if expected is None and name == "Shadow":
         if not written or not written <= {"Shadow.Static", "Shadow.Depth"}:
@@ -81,6 +92,23 @@ for top in ctrl.GetRootActions():
         errors.append("%s writes %s, expected %s" % (name, sorted(written), sorted(expected)))
 if markers != PASSES:
     errors.append("pass markers %s, expected %s" % (markers, PASSES))
+# The replay draws the frame the program wrote: its last texture, Overlay.LDR, at the capture's end.
+ctrl.SetFrameEvent(max(a.eventId for a in ctrl.GetRootActions()), True)
+ldr = [r.resourceId for r in ctrl.GetResources() if r.name == "Overlay.LDR"]
+save = rd.TextureSave()
+save.destType = rd.FileType.PNG
+save.alpha = rd.AlphaMapping.Discard
+if len(ldr) != 1:
+    errors.append("no single Overlay.LDR in the capture")
+else:
+    save.resourceId = ldr[0]
+    if ctrl.SaveTexture(save, replayed) != rd.ResultCode.Succeeded:
+        errors.append("RenderDoc cannot save the replayed Overlay.LDR")
+    else:  # within 1 level of 255 at any pixel (RenderDoc's PNG of the texture, the program's own)
+        diff = subprocess.run(["oiiotool", replayed, shown, "--fail", "0.004", "--diff"], capture_output=True, text=True)
+        print(diff.stdout.strip())
+        if diff.returncode != 0:
+            errors.append("the replay is not the frame the program drew:\n" + diff.stdout + diff.stderr)
 print("markers:", markers)
 print("labelled pass objects:", sorted(n for i, n in names.items() if n.split(".")[0] in TARGETS))
 
