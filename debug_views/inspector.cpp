@@ -67,22 +67,15 @@ void Inspector::select(const std::string& choice) {
   }
 }
 
-void Inspector::poll(GLFWwindow* window) {
-  const int keys[5] = {GLFW_KEY_V, GLFW_KEY_G, GLFW_KEY_C, GLFW_KEY_P, GLFW_KEY_X};
-  bool pressed[5];
-  for (int k = 0; k < 5; ++k) {
-    const bool now = glfwGetKey(window, keys[k]) == GLFW_PRESS;
-    pressed[k] = now && !down_[k];
-    down_[k] = now;
-  }
-  const bool shift = glfwGetKey(window, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS || glfwGetKey(window, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
-  // The last frame's list: the graph changes only when a texture is added, and draw() drops a
-  // view whose texture went away.
-  if (pressed[0]) state_.step(names_, shift ? -1 : 1);
-  if (pressed[1]) state_.setGrid(state_.layout != ViewState::Layout::Grid);
-  if (pressed[2]) state_.setSplit(state_.layout != ViewState::Layout::Split, names_);
-  if (pressed[3]) probing_ = !probing_;
-  if (pressed[4]) dumpRequested_ = true;
+void Inspector::poll(gl::Context& context) {
+  GLFWwindow* window = context.window();
+  int mods = 0;
+  // Through the last frame's list (the next frame's is the same unless an effect was switched).
+  if (context.pressed(GLFW_KEY_V, &mods)) state_.step(names_, (mods & GLFW_MOD_SHIFT) ? -1 : 1);
+  if (context.pressed(GLFW_KEY_G)) state_.setGrid(state_.layout != ViewState::Layout::Grid);
+  if (context.pressed(GLFW_KEY_C)) state_.setSplit(state_.layout != ViewState::Layout::Split, names_);
+  if (context.pressed(GLFW_KEY_P)) probing_ = !probing_;
+  if (context.pressed(GLFW_KEY_X)) dumpRequested_ = true;
   double cx = 0, cy = 0;
   int ww = 0, wh = 0, fw = 0, fh = 0;
   glfwGetCursorPos(window, &cx, &cy);

@@ -17,10 +17,10 @@
 
 #include "debug_views/exr_dump.hpp"
 #include "debug_views/view_pass.hpp"
+#include "gl/context.hpp"
 #include "renderer.hpp"
 #include "ui.hpp"
 
-struct GLFWwindow;
 
 namespace ew {
 
@@ -55,7 +55,7 @@ public:
   // graph's textures when the next frame is drawn (they exist only then): a bad name throws there.
   void select(const std::string& choice);
   // The window's keys and mouse; call once per frame before rendering.
-  void poll(GLFWwindow* window);
+  void poll(gl::Context& context);
 
   // At the last frame drawn (pixel from the top left); throws when outside the frame.
   nlohmann::json probe(int x, int y) const;
@@ -87,7 +87,6 @@ private:
   glm::ivec2 mouse_{-1};
   std::optional<FrameInputs> last_;
   int frames_ = 0;
-  bool down_[5] = {};
 };
 
 }  // namespace ew

@@ -110,13 +110,10 @@ std::string mib(size_t bytes) {
 }
 
 // Number keys 1..9 toggle the effects in the order of kEffectNames (on the key's press).
-void pollEffectKeys(GLFWwindow* window, ew::Effects& effects) {
-  static bool down[std::size(ew::kEffectNames)] = {};
-  for (size_t i = 0; i < std::size(ew::kEffectNames); ++i) {
-    const bool now = glfwGetKey(window, GLFW_KEY_1 + static_cast<int>(i)) == GLFW_PRESS;
-    if (now && !down[i]) ew::setEffect(effects, ew::kEffectNames[i], !ew::effectEnabled(effects, ew::kEffectNames[i]));
-    down[i] = now;
-  }
+void pollEffectKeys(ew::gl::Context& context, ew::Effects& effects) {
+  for (size_t i = 0; i < std::size(ew::kEffectNames); ++i)
+    if (context.pressed(GLFW_KEY_1 + static_cast<int>(i)))
+      ew::setEffect(effects, ew::kEffectNames[i], !ew::effectEnabled(effects, ew::kEffectNames[i]));
 }
 
 // Stands a mesh in the middle of the test room in place of the plinth and sphere, and frames it.
@@ -356,22 +353,19 @@ int run(const std::string& command, const Options& o) {
     }
     renderer.graph.profiler().collect(true);
   } else {  // windowed tour, in real time and looping: Escape quits, Space pauses, arrows jump between stops
+    std::fprintf(stderr, "edelweiss: playing the tour (Escape quits, Space pauses, Left and Right jump between stops, 1-9 switch "
+                         "effects, V G C P X inspect)\n");
     double t = o.stop.empty() ? 0.0 : tourPath->dwellStart(stops[0]), shown = 0.0;
     bool paused = false;
     const auto start = std::chrono::steady_clock::now();
     auto last = start;
-    bool down[4] = {};
     const int keys[4] = {GLFW_KEY_ESCAPE, GLFW_KEY_SPACE, GLFW_KEY_LEFT, GLFW_KEY_RIGHT};
     while (!context->shouldClose()) {
       glfwPollEvents();
-      pollEffectKeys(context->window(), userEffects);
-      inspector.poll(context->window());
+      pollEffectKeys(*context, userEffects);
+      inspector.poll(*context);
       bool pressed[4];
-      for (int k = 0; k < 4; ++k) {
-        const bool now = glfwGetKey(context->window(), keys[k]) == GLFW_PRESS;
-        pressed[k] = now && !down[k];
-        down[k] = now;
-      }
+      for (int k = 0; k < 4; ++k) pressed[k] = context->pressed(keys[k]);
       if (pressed[0]) break;
       // One line per key, so that a user (and tests/window_keys.sh) can follow what happened.
       if (pressed[1]) {

@@ -100,12 +100,26 @@ bool Context::createWindow(const ContextOptions& o) {
     glfwTerminate();
     throw ContextError("GLFW: no window with an OpenGL 4.5 core context");
   }
-  // The keys are read once a frame (glfwGetKey), and a frame on llvmpipe can outlast a tap: sticky
-  // keys report a key pressed and released in between as pressed at the next read.
-  glfwSetInputMode(window_, GLFW_STICKY_KEYS, GLFW_TRUE);
+  // Before ImGui's GLFW backend is set up (src/ui.cpp), which calls the callback it finds.
+  glfwSetWindowUserPointer(window_, this);
+  glfwSetKeyCallback(window_, [](GLFWwindow* w, int key, int, int action, int mods) {
+    auto* c = static_cast<Context*>(glfwGetWindowUserPointer(w));
+    if (action != GLFW_PRESS || key < 0 || static_cast<size_t>(key) >= c->presses_.size()) return;
+    ++c->presses_[static_cast<size_t>(key)];
+    c->mods_[static_cast<size_t>(key)] = mods;
+  });
   glfwMakeContextCurrent(window_);
   glfwSwapInterval(1);
   platform_ = "GLFW window";
+  return true;
+}
+
+static_assert(GLFW_KEY_LAST + 1 == 349, "Context::presses_ holds one count per GLFW key");
+
+bool Context::pressed(int key, int* mods) {
+  if (key < 0 || static_cast<size_t>(key) >= presses_.size() || presses_[static_cast<size_t>(key)] == 0) return false;
+  --presses_[static_cast<size_t>(key)];
+  if (mods) *mods = mods_[static_cast<size_t>(key)];
   return true;
 }
 

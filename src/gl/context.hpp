@@ -2,6 +2,7 @@
 // platform, or an EGL device such as an NVIDIA GPU without X). After create() returns, the rest
 // of the program does not care which it got.
 #pragma once
+#include <array>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -39,6 +40,12 @@ public:
   // Why a window was asked for and not made (a DISPLAY that does not answer); empty otherwise.
   const std::string& fallback() const { return fallback_; }
 
+  // Whether `key` (GLFW_KEY_*) went down since the last call that returned true for it; `mods`
+  // gets that press's GLFW_MOD_* bits. Presses are counted as they arrive (a key callback), one
+  // handed out per call: the program reads its keys once a frame, and polled key state lost a tap
+  // shorter than a frame, or the second of two taps of one key read in consecutive frames (sticky
+  // keys kept the first pressed). False headless.
+  bool pressed(int key, int* mods = nullptr);
   void framebufferSize(int& width, int& height) const;
   void swapBuffers();
   bool shouldClose() const;
@@ -49,6 +56,7 @@ private:
   bool createWindow(const ContextOptions& options);  // false when GLFW cannot reach the display
 
   GLFWwindow* window_ = nullptr;
+  std::array<int, 349> presses_{}, mods_{};  // by GLFW_KEY_* (GLFW_KEY_LAST is 348)
   std::string fallback_;
   void* eglDisplay_ = nullptr;
   void* eglContext_ = nullptr;
