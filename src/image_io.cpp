@@ -2,6 +2,7 @@
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -42,6 +43,17 @@ bool writePixels(const std::filesystem::path& path, int width, int height, OIIO:
     return false;
   }
   const OIIO::ImageSpec spec(width, height, 4, stored);
+  if (out->supports("ioproxy")) {
+    // Into memory, then through writeFileAtomic, which checks every write: OpenImageIO's PNG
+    // writer reports no failed write (past a file-size limit it left a truncated PNG, "written").
+    std::vector<unsigned char> bytes;
+    OIIO::Filesystem::IOVecOutput memory(bytes);
+    if (!out->set_ioproxy(&memory) || !out->open(path.string(), spec) || !out->write_image(given, pixels) || !out->close()) {
+      error = path.string() + ": " + out->geterror();
+      return false;
+    }
+    return writeFileAtomic(path, bytes, error);
+  }
   bool ok = out->open(tmp.string(), spec) && out->write_image(given, pixels);
   ok = out->close() && ok;
   std::error_code ec;

@@ -8,6 +8,7 @@
 #include <glm/gtc/constants.hpp>
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -425,6 +426,9 @@ int run(const std::string& command, const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Past a file-size limit (ulimit -f) a write then fails with EFBIG, which every writer reports
+  // and cleans up after, instead of SIGXFSZ killing us with a temporary file left behind.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"Edelweiss: a deferred renderer's museum tour"};
   app.fallthrough();  // global options may also follow the subcommand
   Options o;

@@ -159,6 +159,14 @@ cli_fails(names_a_bad_view "--view: no debug view 'GBuffer.Nope' \\(views: [^)]*
           ARGS --headless --width 32 --height 18 --scene test-room frame --view GBuffer.Nope)
 cli_fails(names_a_missing_dump_directory "--dump-exr /nonexistent-edelweiss: the directory does not exist"
           ARGS --headless --width 32 --height 18 --scene test-room frame --dump-exr /nonexistent-edelweiss)
+# A dump past a file-size limit (the shell's ulimit, as a user sets it): one message naming the
+# file, and nothing left in the directory.
+add_test(NAME cli.dump_under_a_file_size_limit
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:edelweiss> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_fsize -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_fsize.cmake)
+# The same for the frame's PNG (written first): OpenImageIO's PNG writer reports no failed write.
+add_test(NAME cli.png_under_a_file_size_limit
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:edelweiss> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_fsize_png -DNAME=frame\\.png -DLIMIT=16
+          -DARGS=--out\;${CMAKE_CURRENT_BINARY_DIR}/cli_fsize_png/frame.png -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_fsize.cmake)
 # The tour: headless frames (and a video), one stop, and a DISPLAY that does not answer.
 function(cli_tour name frames)
   cmake_parse_arguments(F "" "ENV;EXPECT" "ARGS" ${ARGN})

@@ -410,7 +410,8 @@ TEST_F(Dump, ExrHoldsEveryBufferAndRebuildsPositions) {
       const bool depthFormat = isDepthFormat(graph.format(id));
       EXPECT_EQ(spec.channelformat(c), depthFormat ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::HALF) << name;
       const std::vector<float> gpu = graph.readRGBA(id);
-      const int comp = static_cast<int>(exrComponents(graph.format(id)).find(name.back()));
+      // The component the channel's own name says (not exrComponents, which writes the names).
+      const int comp = depthFormat ? 0 : static_cast<int>(std::string_view("RGBA").find(name.back()));
       ASSERT_GE(comp, 0) << name;
       for (int y = 0; y < spec.height; ++y)
         for (int x = 0; x < spec.width; ++x) {
@@ -455,6 +456,26 @@ TEST_F(Dump, ExrHoldsEveryBufferAndRebuildsPositions) {
       ++checked;
     }
   EXPECT_GT(checked, DW * DH / 16 * 8 / 10);
+}
+
+// The views of a rendered frame: every texture it drew has one (the ten by name), the
+// list leaves none out.
+TEST_F(Dump, EveryTextureOfARenderedFrameHasAView) {
+  Scene scene = makeTestScene();
+  Renderer renderer(gl::Profiler::Mode::CpuSync);
+  ASSERT_TRUE(renderer.render(scene, scene.camera, DW, DH, nullptr).valid());
+  const RenderGraph& graph = renderer.graph;
+  const std::vector<ViewSpec> views = listViews(graph);
+  const auto hasView = [&](const std::string& n) {
+    return std::any_of(views.begin(), views.end(), [&](const ViewSpec& v) { return v.resource == n; });
+  };
+  for (const char* n : {"GBuffer.Albedo", "GBuffer.Normal", "GBuffer.Specular", "GBuffer.Depth", "Shadow.Depth", "Lighting.HDR",
+                        "Bloom.Bright", "Bloom.BlurH", "Bloom.BlurV", "Tonemap.LDR"})
+    EXPECT_TRUE(hasView(n)) << n;
+  for (uint32_t i = 0; i < graph.count(); ++i) {
+    const std::string& n = graph.name(TexId{i});
+    if (!n.starts_with("Overlay.") && !n.starts_with("Debug.")) EXPECT_TRUE(hasView(n)) << n;
+  }
 }
 
 // A write cut short by a file-size limit (as a full disk would) fails with the file named and
