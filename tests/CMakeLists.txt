@@ -166,7 +166,9 @@ function(cli_tour name frames)
            -DFRAMES=${frames} "-DARGS=${F_ARGS}" "-DENV=${F_ENV}" "-DEXPECT=${F_EXPECT}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_tour.cmake)
 endfunction()
 cli_tour(tour_writes_frames_and_a_video 4)
-cli_tour(tour_renders_one_stop 3 ARGS --stop bloom --fps 10)
+# --stop renders that stop's dwell: dump_tour.txt's 'far' dwells from 2 s.
+cli_tour(tour_renders_one_stop 3 ARGS --tour ${CMAKE_CURRENT_SOURCE_DIR}/data/dump_tour.txt --stop far --fps 10
+         EXPECT "frame 1/3 at 2.00 s, at 'far'.*frame 3/3 at 2.20 s, at 'far'")
 cli_tour(tour_warns_of_an_eye_outside_the_room 2 ARGS --tour ${CMAKE_CURRENT_SOURCE_DIR}/data/stray_tour.txt
          EXPECT "warning: [^\n]*stray_tour.txt: stop 'outside' puts the eye outside the room at 2.00 s \\(-2.50 1.20 9.00\\)")
 cli_fails(tour_names_an_out_it_cannot_make "^edelweiss: --out /proc/edelweiss-tour: cannot create the directory"

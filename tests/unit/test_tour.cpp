@@ -198,6 +198,8 @@ TEST(TourPath, MapsTimeToDwellsAndFlights) {
   // The showcase: on, fully labelled.
   EXPECT_DOUBLE_EQ(path.showcase(1), 7.5);
   EXPECT_FLOAT_EQ(path.at(path.showcase(0)).labelAlpha, 1.0f);
+  EXPECT_FLOAT_EQ(path.at(path.showcase(1)).labelAlpha, 1.0f) << "the 'on' half of a comparison is labelled too";
+  EXPECT_NEAR(path.at(6.75).labelAlpha, 0.5f, 1e-5f);  // and fades in from the half, over min(0.6, 2 / 4) s
   // It loops.
   EXPECT_EQ(path.at(1.0 + 3 * path.duration()).eye, path.at(1.0).eye);
   EXPECT_EQ(path.at(-path.duration() + 1.0).eye, path.at(1.0).eye);
