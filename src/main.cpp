@@ -354,8 +354,7 @@ int run(const std::string& command, const Options& o) {
     }
     renderer.graph.profiler().collect(true);
   } else {  // windowed tour, in real time and looping: Escape quits, Space pauses, arrows jump between stops
-    std::fprintf(stderr, "edelweiss: playing the tour (Escape quits, Space pauses, Left and Right jump between stops, 1-9 switch "
-                         "effects, V G C P X inspect)\n");
+    bool shownOnce = false;
     double t = o.stop.empty() ? 0.0 : tourPath->dwellStart(stops[0]), shown = 0.0;
     bool paused = false;
     const auto start = std::chrono::steady_clock::now();
@@ -395,6 +394,11 @@ int run(const std::string& command, const Options& o) {
       const ew::TexId ldr = tourFrame(t, tourPath->at(t), w, h, dt);
       renderer.present(ldr, w, h);
       context->swapBuffers();
+      if (!shownOnce) {  // the window is on screen now (its map request went out with the first frame at the latest)
+        shownOnce = true;
+        std::fprintf(stderr, "edelweiss: playing the tour (Escape quits, Space pauses, Left and Right jump between stops, 1-9 "
+                             "switch effects, V G C P X inspect)\n");
+      }
     }
   }
   if (o.stats) {

@@ -86,6 +86,12 @@ if(EDELWEISS_BAKE_ASSETS)  # the default scene, the baked museum, exists only wh
     COMMAND $<TARGET_FILE:edelweiss> --headless --width 160 --height 90 --no-overlay
             --eye -5.00215626 2.23175526 4.8346405 --look 0 1.20000005 0 frame --out ${CMAKE_CURRENT_BINARY_DIR}/cli_aniso_pose.png)
   set_tests_properties(cli.frame_where_llvmpipe_aniso_hung PROPERTIES TIMEOUT 60 ENVIRONMENT "EGL_PLATFORM=surfaceless")
+  # The tour's frame 2859 at 32x18 (flying from 'aniso' to 'instancing'): a helper pixel's uv on
+  # the floor, extrapolated without bound, and llvmpipe's anisotropic filter never returned
+  # (boundedUv in shaders/gbuffer/gbuffer.frag).
+  add_test(NAME cli.tour_frame_where_llvmpipe_aniso_hung_on_the_floor
+    COMMAND $<TARGET_FILE:edelweiss> --headless --width 32 --height 18 tour --dump-exr ${CMAKE_CURRENT_BINARY_DIR} --frame 2859)
+  set_tests_properties(cli.tour_frame_where_llvmpipe_aniso_hung_on_the_floor PROPERTIES TIMEOUT 60 ENVIRONMENT "EGL_PLATFORM=surfaceless")
 endif()
 # Bad input: each gives one message naming what is wrong, and a non-zero exit.
 function(cli_fails name expect)

@@ -10,8 +10,10 @@ press() { xdotool keydown "$1"; sleep 0.05; xdotool keyup "$1"; }
 if [[ ${3:-} == inside ]]; then
   "$exe" --width 640 --height 360 tour > "$log" 2>&1 &
   pid=$!
-  # The tour's first line comes before its first frame; keys from then on are counted as they
-  # arrive (gl::Context::pressed), so each tap must act exactly once, however slow the frames.
+  # The tour's first line comes after its first frame is on screen (a key sent before the window
+  # was mapped went to the root window: under load the first Space was lost once); keys from then
+  # on are counted as they arrive (gl::Context::pressed), so each tap must act exactly once,
+  # however slow the frames.
   for ((i = 0; i < 600; ++i)); do
     grep -q "playing the tour" "$log" && break
     sleep 0.1

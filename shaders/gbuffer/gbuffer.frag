@@ -42,6 +42,13 @@ vec3 surfaceNormal(vec3 n, vec3 face) {
   return f2 > 1e-30 ? face * inversesqrt(f2) : vec3(0.0, 1.0, 0.0);
 }
 
+// The uv, or 0 where it is not a number below 1e4: a 2x2 quad's helper pixels outside a small or
+// grazing triangle get the attributes extrapolated through the perspective divide, where they
+// can grow without bound, and llvmpipe's (Mesa 22.3) anisotropic filter never returns from such a
+// coordinate (a raster thread spins: the headless tour's frame 2859 at 32x18 hung on the room's
+// floor; cli.frame_where_llvmpipe_aniso_hung). No surface of the museum has a uv near 1e4.
+vec2 boundedUv(vec2 uv) { return all(lessThan(abs(uv), vec2(1e4))) ? uv : vec2(0.0); }
+
 void main() {
   // Outside any branch: derivatives are only defined in uniform control flow. The parallax search
   // reads the height map with the unshifted uv's derivatives (its loop is not uniform); the maps
@@ -56,7 +63,7 @@ void main() {
   vec3 B = (v_handedness < 0.0 ? -1.0 : 1.0) * cross(N, T);
 
   // Parallax first: every map below is fetched at the shifted uv.
-  vec2 uv = v_uv;
+  vec2 uv = boundedUv(v_uv);
 #if PARALLAX_MODE != PARALLAX_OFF
   vec3 V = normalize(u_cameraPos - v_position);
   vec3 v = vec3(dot(V, T), dot(V, B), dot(V, N));

@@ -192,6 +192,10 @@ TEST(TourPath, MapsTimeToDwellsAndFlights) {
   EXPECT_FLOAT_EQ(path.at(6.5).labelAlpha, 0.0f);  // each half fades on its own
   EXPECT_EQ(path.at(6.45).label, "Second: off");   // the switch at exactly half the dwell
   EXPECT_EQ(path.at(6.55).label, "Second: on");
+  // The flight back (8.5 s to 11.5 s, the first stop's travel) eases the view from the second
+  // stop's turn to the first stop's look with smoothstep of the time fraction: 0.15625 at 1/4.
+  const glm::vec3 eased = glm::mix(*t.stops[1].turn, t.stops[0].look, 0.15625f);
+  EXPECT_NEAR(glm::length(path.at(8.5 + 0.25 * 3.0).look - eased), 0.0f, 1e-5f);
   // The turn: from look at the dwell's start to turn at its end.
   EXPECT_EQ(path.at(4.5).look, t.stops[1].look);
   EXPECT_NEAR(glm::length(path.at(8.5 - 1e-9).look - *t.stops[1].turn), 0.0f, 1e-4f);
