@@ -251,11 +251,12 @@ int run(const std::string& command, const Options& o) {
     info.lines = {std::to_string(g.drawn) + " drawn, " + std::to_string(g.culled) + " culled, " + std::to_string(g.drawCalls) +
                       " draw calls",
                   "textures " + mib(scene.textureBytes()) + " (as RGBA8 " + mib(scene.textureRgba8Bytes()) + ")"};
+    // The switches: with their keys in the window; headless, for a frame's overlay, without.
     std::string keys;
     for (size_t i = 0; i < std::size(ew::kEffectNames); ++i)
-      keys += std::to_string(i + 1) + (ew::effectEnabled(renderer.effects, ew::kEffectNames[i]) ? "+" : "-") + ew::kEffectNames[i] +
-              (i + 1 < std::size(ew::kEffectNames) ? "  " : "");
-    if (windowed) info.lines.push_back(keys);
+      keys += (windowed ? std::to_string(i + 1) : "") + (ew::effectEnabled(renderer.effects, ew::kEffectNames[i]) ? "+" : "-") +
+              ew::kEffectNames[i] + (i + 1 < std::size(ew::kEffectNames) ? "  " : "");
+    if (windowed || command == "frame") info.lines.push_back(keys);
   };
   // Headless, the tour's frames and the sheet show the counts only at the stops that say `counts`
   // (they would cover much of a small frame), and a debug view none (it is the picture); the
@@ -472,7 +473,9 @@ int main(int argc, char** argv) {
   sheet->add_option("--columns", o.columns, "Frames per row (default 5)")->check(CLI::Range(1, 100));
   for (CLI::App* c : {tour, sheet}) {
     c->add_option("--tour", o.tour, "The tour file (default: the source tree's assets/tour.txt)");
-    c->add_option("--stop", o.stop, "Only this stop (its dwell)");
+    c->add_option("--stop", o.stop, "Only this stop (its dwell)")->check([](const std::string& v) {
+      return v.empty() ? std::string("needs a stop's name") : std::string();
+    });
   }
   app.require_subcommand(0, 1);
   CLI11_PARSE(app, argc, argv);

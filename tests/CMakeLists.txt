@@ -191,6 +191,9 @@ cli_tour(tour_goes_on_headless_without_a_display 2 ENV DISPLAY=:4711
          EXPECT "no display answers at DISPLAY=:4711 \\(glfwInit failed\\); going on headless")
 cli_fails(names_a_bad_tour_line "bad_tour.txt:5:11: 'look' needs 3 numbers, found 2 values"
           ARGS --headless tour --tour ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_tour.txt)
+# An empty --stop (a ;-list cannot carry an empty argument, so through sh): one message, exit > 0.
+add_test(NAME cli.names_an_empty_stop COMMAND sh -c "\"$0\" --headless tour --stop '' 2>&1; echo exit $?" $<TARGET_FILE:edelweiss>)
+set_tests_properties(cli.names_an_empty_stop PROPERTIES PASS_REGULAR_EXPRESSION "--stop: needs a stop's name.*exit [1-9]")
 cli_fails(names_an_unknown_stop "the tour has no stop 'lobby' \\(instancing, culling, bloom,"
           ARGS --headless tour --stop lobby)
 # RenderDoc and apitrace (CI installs both, so these run rather than skip): one headless frame each,
