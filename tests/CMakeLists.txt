@@ -125,8 +125,12 @@ cli_fails(names_a_bad_scene "--scene nowhere: not a scene name \\(museum, test-r
 cli_fails(names_an_unknown_effect "unknown effect 'glow' \\(normal-map, specular-map, parallax, pom, aniso, culling, animation, bloom, shadows\\)"
           ARGS --headless --width 32 --height 18 --disable glow frame)
 if(EDELWEISS_BAKE_ASSETS)  # the contact sheet: one labelled frame per tour stop of the museum
-  cli_expect(writes_a_contact_sheet ARGS --headless --width 64 --height 36 sheet --out ${CMAKE_CURRENT_BINARY_DIR}/cli_sheet.png
-             EXPECT "wrote [^\n]*cli_sheet.png \\(10 stops\\)")
+  find_program(OIIOTOOL oiiotool)  # Debian package openimageio-tools (.ci/packages.txt)
+  if(OIIOTOOL)
+    add_test(NAME cli.writes_a_contact_sheet
+      COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:edelweiss> -DOIIOTOOL=${OIIOTOOL} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_sheet.png
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_sheet.cmake)
+  endif()
 endif()
 # Inspecting a frame (debug_views/): a grid of every view, the probe's JSON and an EXR dump that
 # OpenEXR's own exrinfo reads with its three parts; a bad view name and a missing dump directory.

@@ -1,0 +1,26 @@
+# `edelweiss sheet` at 64x36 a tile: exit 0, the "(10 stops)" line, a 320x72 PNG (5 columns, 2
+# rows), and no tile flat or black: each tile's red channel has a mean above 0.08 and a standard
+# deviation above 0.04 (oiiotool --printstats on the tile cut out; 0.37 and 0.14 or more here).
+file(REMOVE ${OUT})
+execute_process(COMMAND ${EXE} --headless --width 64 --height 36 sheet --out ${OUT} RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT err MATCHES "wrote [^\n]*\\(10 stops\\)")
+  message(FATAL_ERROR "exit ${rc}:\n${err}")
+endif()
+file(READ "${OUT}" head LIMIT 24 HEX)
+if(NOT head MATCHES "^89504e470d0a1a0a0000000d494844520000014000000048$")  # IHDR 320 x 72
+  message(FATAL_ERROR "${OUT} is not a 320x72 PNG: ${head}")
+endif()
+foreach(i RANGE 9)
+  math(EXPR x "(${i} % 5) * 64")
+  math(EXPR y "(${i} / 5) * 36")
+  execute_process(COMMAND ${OIIOTOOL} ${OUT} --cut 64x36+${x}+${y} --printstats OUTPUT_VARIABLE stats RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0 OR NOT stats MATCHES "Stats Avg: ([0-9.]+)")
+    message(FATAL_ERROR "oiiotool failed on tile ${i}:\n${stats}")
+  endif()
+  set(avg ${CMAKE_MATCH_1})
+  string(REGEX MATCH "Stats StdDev: ([0-9.]+)" _ "${stats}")
+  set(dev ${CMAKE_MATCH_1})
+  if(avg LESS 0.08 OR dev LESS 0.04)
+    message(FATAL_ERROR "tile ${i} (at ${x},${y}) is flat or dark: mean ${avg}, deviation ${dev}")
+  endif()
+endforeach()
