@@ -46,7 +46,7 @@ vec3 surfaceNormal(vec3 n, vec3 face) {
 // grazing triangle get the attributes extrapolated through the perspective divide, where they
 // can grow without bound, and llvmpipe's (Mesa 22.3) anisotropic filter never returns from such a
 // coordinate (a raster thread spins: the headless tour's frame 2859 at 32x18 hung on the room's
-// floor; cli.frame_where_llvmpipe_aniso_hung). No surface of the museum has a uv near 1e4.
+// floor; cli.tour_frame_where_llvmpipe_aniso_hung_on_the_floor). No surface has a uv near 1e4.
 vec2 boundedUv(vec2 uv) { return all(lessThan(abs(uv), vec2(1e4))) ? uv : vec2(0.0); }
 
 void main() {
