@@ -223,7 +223,10 @@ int run(const std::string& command, const Options& o) {
   if (tourPath && std::any_of(scene.items.begin(), scene.items.end(), [](const ew::DrawItem& i) { return !i.castsShadow; })) {
     std::vector<glm::vec4> spheres;
     for (const ew::DrawItem& item : scene.items)
-      if (item.castsShadow) spheres.emplace_back(ew::worldBounds(item).center, ew::worldBounds(item).radius);
+      if (item.castsShadow) {
+        const ew::BoundingSphere b = ew::worldBounds(item);
+        spheres.emplace_back(b.center, b.radius);
+      }
     for (const std::string& line : ew::strayingPoses(tour, *tourPath, scene.room.min, scene.room.max, spheres, 0.1f))
       std::fprintf(stderr, "edelweiss: warning: %s: %s\n", o.tour.c_str(), line.c_str());
   }

@@ -514,7 +514,21 @@ TEST_F(Dump, AFailedWriteLeavesNoFile) {
 
 // The inspector draws what its state (the keys' and the panel's) says: the chosen view alone, the
 // view beside the final image, the grid of every view, or the final image itself.
-class DebugViewsInspector : public Dump {};
+class DebugViewsInspector : public Dump {
+protected:
+  // The test room drawn through a renderer with an inspector hooked in, as the program sets them up.
+  struct Inspected {
+    explicit Inspected(bool windowed = false) : inspector(renderer, info, windowed) {}
+    // The texture the frame ends in (Debug.View when a view is shown).
+    std::string draw(int w = DW, int h = DH, const Renderer::OverlayBuilder& ui = nullptr) {
+      return renderer.graph.name(renderer.render(scene, scene.camera, w, h, ui));
+    }
+    Scene scene = makeTestScene();
+    Renderer renderer{gl::Profiler::Mode::CpuSync};
+    UiInfo info;
+    Inspector inspector;
+  };
+};
 
 // An effect switched off leaves its textures in the graph with an earlier frame's contents: the
 // probe leaves them out, as the dump does.
@@ -535,11 +549,11 @@ TEST_F(DebugViewsInspector, TheProbeLeavesOutWhatThisFrameDidNotDraw) {
 // An effect switched off leaves its textures in the graph: the list leaves them out, and a view of
 // one stays chosen, showing the final image with a line saying why, until the effect is back.
 TEST_F(DebugViewsInspector, AViewOfASwitchedOffEffectWaitsForIt) {
-  Scene scene = makeTestScene();
-  Renderer renderer(gl::Profiler::Mode::CpuSync);
-  UiInfo info;
-  Inspector inspector(renderer, info, false);
-  const auto draw = [&] { return renderer.graph.name(renderer.render(scene, scene.camera, DW, DH, nullptr)); };
+  Inspected t;
+  Renderer& renderer = t.renderer;
+  UiInfo& info = t.info;
+  Inspector& inspector = t.inspector;
+  const auto draw = [&] { return t.draw(); };
   const auto listed = [&](const std::string& n) {
     return std::count(inspector.names().begin(), inspector.names().end(), n) == 1;
   };
@@ -564,11 +578,11 @@ TEST_F(DebugViewsInspector, AViewOfASwitchedOffEffectWaitsForIt) {
 }
 
 TEST_F(DebugViewsInspector, ShowsWhatItsStateSays) {
-  Scene scene = makeTestScene();
-  Renderer renderer(gl::Profiler::Mode::CpuSync);
-  UiInfo info;
-  Inspector inspector(renderer, info, false);
-  const auto draw = [&] { return renderer.graph.name(renderer.render(scene, scene.camera, DW, DH, nullptr)); };
+  Inspected t;
+  Renderer& renderer = t.renderer;
+  UiInfo& info = t.info;
+  Inspector& inspector = t.inspector;
+  const auto draw = [&] { return t.draw(); };
   EXPECT_EQ(draw(), "Tonemap.LDR") << "no view chosen: the final image";
   const std::vector<std::string> names = inspector.names();
   ASSERT_GE(names.size(), 10u);
@@ -603,10 +617,9 @@ TEST_F(DebugViewsInspector, ShowsWhatItsStateSays) {
 // list; the state, and the frame, follow each click.
 TEST_F(DebugViewsInspector, ThePanelsClicksChooseTheView) {
   constexpr int PW = 1280, PH = 720;  // font scale 1: the list's popup fits below its box
-  Scene scene = makeTestScene();
-  Renderer renderer(gl::Profiler::Mode::CpuSync);
-  UiInfo info;
-  Inspector inspector(renderer, info, true);  // windowed: the panel is in the overlay
+  Inspected t(true);  // windowed: the panel is in the overlay
+  UiInfo& info = t.info;
+  Inspector& inspector = t.inspector;
   Ui ui(nullptr);
   ASSERT_TRUE(info.panel);
   const std::function<void()> panel = info.panel;
@@ -621,9 +634,7 @@ TEST_F(DebugViewsInspector, ThePanelsClicksChooseTheView) {
     splitMin = ImGui::GetItemRectMin();  // the last widget: the split box
     splitMax = ImGui::GetItemRectMax();
   };
-  const auto draw = [&] {
-    return renderer.graph.name(renderer.render(scene, scene.camera, PW, PH, [&] { return ui.build(info, PW, PH, 1.0f / 60.0f); }));
-  };
+  const auto draw = [&] { return t.draw(PW, PH, [&] { return ui.build(info, PW, PH, 1.0f / 60.0f); }); };
   const auto click = [&](ImVec2 p) {
     ImGuiIO& io = ImGui::GetIO();
     io.MousePos = p;
@@ -641,7 +652,7 @@ TEST_F(DebugViewsInspector, ThePanelsClicksChooseTheView) {
   EXPECT_EQ(inspector.state().layout, ViewState::Layout::Split);
   EXPECT_EQ(inspector.state().view, names.front()) << "split with nothing chosen shows the first view";
   draw();
-  EXPECT_TRUE(renderer.graph.declaredThisFrame(renderer.graph.find("Debug.View")));
+  EXPECT_TRUE(t.renderer.graph.declaredThisFrame(t.renderer.graph.find("Debug.View")));
 
   click(ImVec2(listAt.x + 40.0f, listAt.y + 0.5f * frameHeight));  // opens the list
   // Its entries below the box: the final image, then the views; the popup's padding is 8 pixels.
