@@ -153,13 +153,16 @@ ew::Camera tourCamera(const ew::Scene& scene, const ew::TourPose& pose) {
 }
 
 // The headless tour's frames, as tour times at --fps: the whole loop, or the dwell of the one stop
-// --stop names; --frames keeps the first so many.
+// --stop names; --frames keeps the first so many, --seconds those of its first so many seconds
+// (meant for the window, it holds for a tour that went headless without a display too).
 std::vector<double> tourFrameTimes(const ew::TourPath& path, const ew::Tour& tour, const std::vector<size_t>& stops, const Options& o) {
   const double begin = o.stop.empty() ? 0.0 : path.dwellStart(stops[0]);
   const double length = o.stop.empty() ? path.duration() : tour.stops[stops[0]].dwell;
   std::vector<double> times;
   for (int f = 0; f < static_cast<int>(std::ceil(length * o.fps - 1e-9)); ++f) times.push_back(begin + f / static_cast<double>(o.fps));
   if (o.frames > 0 && static_cast<size_t>(o.frames) < times.size()) times.resize(static_cast<size_t>(o.frames));
+  if (o.seconds > 0)
+    while (!times.empty() && times.back() - begin >= o.seconds - 1e-9) times.pop_back();
   return times;
 }
 
@@ -464,7 +467,7 @@ int main(int argc, char** argv) {
   tour->add_option("--out", o.out, "Headless: directory for the frames and the video (default ./tour)");
   tour->add_option("--fps", o.fps, "Headless: frames per second of tour time (default 30)")->check(CLI::Range(1, 240));
   tour->add_option("--frames", o.frames, "Headless: stop after this many frames")->check(CLI::Range(1, 1000000));
-  tour->add_option("--seconds", o.seconds, "Windowed: close after this many seconds");
+  tour->add_option("--seconds", o.seconds, "Close after this many seconds (headless: of tour time)");
   auto* tourDump = tour->add_option("--dump-exr", o.dumpExr, "Headless: write every buffer of frame --frame into DIR/frame_NNNNN.exr "
                                                                "(no PNGs)");
   auto* dumpFrame = tour->add_option("--frame", o.dumpFrame, "With --dump-exr: the frame, numbered as the PNGs (0 = the first; at --fps)")

@@ -128,16 +128,26 @@ glm::vec3 clampViewAngle(glm::vec3 v) {
   return glm::vec3(d * 0.8660254f, minSin);
 }
 
-int parallaxLayers(float vz) { return static_cast<int>(glm::mix(32.0f, 8.0f, std::clamp(vz, 0.0f, 1.0f))); }
+float rayPixels(glm::vec2 ray, glm::vec2 dx, glm::vec2 dy) {
+  const float det = dx.x * dy.y - dx.y * dy.x;
+  if (!(std::abs(det) > 1e-20f)) return 1e9f;  // no footprint: the angle alone decides
+  return glm::length(glm::vec2(dy.y * ray.x - dy.x * ray.y, dx.x * ray.y - dx.y * ray.x) / det);
+}
+
+int parallaxLayers(glm::vec3 v, float depth, glm::vec2 dx, glm::vec2 dy) {
+  v = clampViewAngle(v);
+  const int byAngle = static_cast<int>(glm::mix(32.0f, 8.0f, std::clamp(v.z, 0.0f, 1.0f)));
+  const float pixels = std::min(rayPixels(glm::vec2(v) / v.z * depth, dx, dy), 64.0f);
+  return std::min(byAngle, std::max(4, static_cast<int>(std::ceil(pixels))));
+}
 
 glm::vec2 parallaxOffset(glm::vec2 uv, glm::vec3 v, float depth, const std::function<float(glm::vec2)>& below) {
   v = clampViewAngle(v);
   return uv - glm::vec2(v) / v.z * depth * below(uv);
 }
 
-glm::vec2 parallaxOcclusion(glm::vec2 uv, glm::vec3 v, float depth, const std::function<float(glm::vec2)>& below) {
+glm::vec2 parallaxOcclusion(glm::vec2 uv, glm::vec3 v, float depth, const std::function<float(glm::vec2)>& below, int layers) {
   v = clampViewAngle(v);
-  const int layers = parallaxLayers(v.z);
   const float step = 1.0f / static_cast<float>(layers);
   const glm::vec2 delta = -glm::vec2(v) / v.z * depth * step;
   glm::vec2 at = uv, before = uv;

@@ -69,9 +69,13 @@ float srgbDecode(float encoded);
 // space, `depth` the height map's depth in uv units, `below(uv)` how far under the surface the
 // height field lies there, 0..1 (1 - the height map's value).
 glm::vec3 clampViewAngle(glm::vec3 v);  // to at least 30 degrees above the surface
-int parallaxLayers(float vz);
 glm::vec2 parallaxOffset(glm::vec2 uv, glm::vec3 v, float depth, const std::function<float(glm::vec2)>& below);
-glm::vec2 parallaxOcclusion(glm::vec2 uv, glm::vec3 v, float depth, const std::function<float(glm::vec2)>& below);
+// The occlusion search's layers for the view `v` (clamped first): 8 looking straight down to 32 at the
+// clamp, but no more than one per pixel the ray spans on screen, and at least 4. `dx` and `dy` are
+// the uv's change from one pixel to the next (dFdx, dFdy).
+float rayPixels(glm::vec2 ray, glm::vec2 dx, glm::vec2 dy);
+int parallaxLayers(glm::vec3 v, float depth, glm::vec2 dx, glm::vec2 dy);
+glm::vec2 parallaxOcclusion(glm::vec2 uv, glm::vec3 v, float depth, const std::function<float(glm::vec2)>& below, int layers);
 
 // A normal-map texel (0..1 per channel) to a unit tangent-space normal, as normal_map.glsl.
 glm::vec3 decodeNormalMap(glm::vec4 texel, bool dxt5nm, float scale);

@@ -69,6 +69,13 @@ void Ui::layout(const UiInfo& info, int width, int height, float dt) {
     ImGui::SetNextWindowBgAlpha(0.55f);
   }
   if (stats && ImGui::Begin("Stats", nullptr, fixed)) {
+    // The lines shrunk to fit a small frame (the tour's counts at 160x90 ran off its right edge);
+    // the font's floor above keeps them legible wherever they fit.
+    ImGui::SetWindowFontScale(1.0f);  // measured unscaled: the scale persists from the last frame
+    float widest = 0.0f;
+    for (const std::string& line : info.lines) widest = std::max(widest, ImGui::CalcTextSize(line.c_str()).x);
+    const float room = io.DisplaySize.x - 20.0f - 2.0f * ImGui::GetStyle().WindowPadding.x;
+    if (widest > room && room > 0.0f) ImGui::SetWindowFontScale(room / widest);
     if (info.details) {
       ImGui::Text("Edelweiss - %s", info.title.c_str());
       ImGui::TextDisabled("%s, %s", info.renderer.c_str(), info.platform.c_str());

@@ -179,9 +179,10 @@ add_test(NAME cli.png_under_a_file_size_limit
           -DARGS=--out\;${CMAKE_CURRENT_BINARY_DIR}/cli_fsize_png/frame.png -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_fsize.cmake)
 # The tour: headless frames (and a video), one stop, and a DISPLAY that does not answer.
 function(cli_tour name frames)
-  cmake_parse_arguments(F "" "ENV;EXPECT" "ARGS" ${ARGN})
+  cmake_parse_arguments(F "BY_SECONDS" "ENV;EXPECT" "ARGS" ${ARGN})
   add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:edelweiss> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_${name}
-           -DFRAMES=${frames} "-DARGS=${F_ARGS}" "-DENV=${F_ENV}" "-DEXPECT=${F_EXPECT}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_tour.cmake)
+           -DFRAMES=${frames} "-DARGS=${F_ARGS}" "-DENV=${F_ENV}" "-DEXPECT=${F_EXPECT}" -DBY_SECONDS=${F_BY_SECONDS}
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_tour.cmake)
 endfunction()
 cli_tour(tour_writes_frames_and_a_video 4)
 # --stop renders that stop's dwell: dump_tour.txt's 'far' dwells from 2 s.
@@ -193,6 +194,9 @@ cli_fails(tour_names_an_out_it_cannot_make "^edelweiss: --out /proc/edelweiss-to
           ARGS --headless --scene test-room tour --out /proc/edelweiss-tour)
 cli_tour(tour_goes_on_headless_without_a_display 2 ENV DISPLAY=:4711
          EXPECT "no display answers at DISPLAY=:4711 \\(glfwInit failed\\); going on headless")
+# --seconds, meant for the window, bounds the tour that went headless too (it rendered the whole
+# tour): 0.5 s at 10 frames a second.
+cli_tour(tour_without_a_display_keeps_to_its_seconds 5 BY_SECONDS ENV DISPLAY=:4711 ARGS --seconds 0.5 --fps 10)
 cli_fails(names_a_bad_tour_line "bad_tour.txt:5:11: 'look' needs 3 numbers, found 2 values"
           ARGS --headless tour --tour ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_tour.txt)
 # An empty --stop (a ;-list cannot carry an empty argument, so through sh): one message, exit > 0.

@@ -1,9 +1,12 @@
 # `edelweiss tour --headless` of the test room: FRAMES numbered PNGs of 64x36 in OUT, a progress
 # line per frame, and, when ffmpeg is installed, one MP4 beside them; no temporary file left. With
 # ENV (NAME=value) the command runs with that variable set (a DISPLAY nobody answers) and the
-# output must also match EXPECT.
+# output must also match EXPECT. With BY_SECONDS the run is not given --frames: ARGS bound it.
 file(REMOVE_RECURSE "${OUT}")
-set(cmd ${EXE} --headless --width 64 --height 36 --scene test-room tour --out ${OUT} --frames ${FRAMES} ${ARGS})
+set(cmd ${EXE} --headless --width 64 --height 36 --scene test-room tour --out ${OUT} ${ARGS})
+if(NOT BY_SECONDS)
+  list(APPEND cmd --frames ${FRAMES})
+endif()
 if(ENV)
   list(REMOVE_ITEM cmd --headless)
   set(cmd ${CMAKE_COMMAND} -E env ${ENV} ${cmd})

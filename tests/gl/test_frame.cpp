@@ -387,6 +387,29 @@ TEST_F(Frame, OverlayDrawsOverTheFrameAndEveryPassIsTimed) {
   for (const auto& p : passes) EXPECT_GT(renderer.graph.profiler().figure(p).lastMs, 0.0);
 }
 
+// The tour's counts at 160x90 ran off the frame's right edge: the box's lines shrink to fit it.
+TEST_F(Frame, TheOverlaysLinesFitASmallFrame) {
+  constexpr int w = 160, h = 90;
+  const Image8 plain = readbackLDR(renderer.graph, renderer.render(scene, scene.camera, w, h, nullptr));
+  Ui ui(nullptr);
+  UiInfo info{"test", "", 0.0f, "renderer", "platform", nullptr};
+  info.details = false;  // as the headless tour
+  info.lines = {"16 drawn, 0 culled, 7 draw calls", "textures 46.7 MiB (as RGBA8 272.0 MiB)"};
+  for (int frame = 0; frame < 2; ++frame) {  // the second: a window's size follows its content a frame late
+    const Image8 shown = readbackLDR(renderer.graph, renderer.render(scene, scene.camera, w, h, [&] { return ui.build(info, w, h, 0.016f); }));
+    size_t box = 0, rightEdge = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const size_t i = (static_cast<size_t>(y) * w + x) * 4;
+        const bool changed = std::memcmp(&plain.rgba[i], &shown.rgba[i], 3) != 0;
+        box += changed;
+        if (x >= w - 4) rightEdge += changed;
+      }
+    EXPECT_GT(box, 500u) << "frame " << frame << ": the box should be drawn";
+    EXPECT_EQ(rightEdge, 0u) << "frame " << frame << ": the box should end inside the frame";
+  }
+}
+
 }  // namespace
 }  // namespace ew
 

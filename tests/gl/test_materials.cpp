@@ -1,3 +1,4 @@
+#include <array>
 // The geometry pass's material maps against the CPU: the normal map through the tangent frame
 // (RGB and DXT5_NM, either handedness, a mirrored instance), the specular map, an sRGB albedo
 // map, and parallax mapping (the original's offset and occlusion mapping, with the 30-degree
@@ -78,6 +79,19 @@ protected:
   glm::vec3 at(const std::vector<float>& buffer, int x, int y) const {
     const size_t i = (static_cast<size_t>(y) * W + x) * 4;
     return {buffer[i], buffer[i + 1], buffer[i + 2]};
+  }
+  // The uv of the floor quad where pixel (x, y) sees it.
+  glm::vec2 floorUv(int x, int y) const {
+    const glm::vec3 p = floorHit(x, y);
+    return {(p.x + 1.0f) / 2.0f, (1.0f - p.z) / 2.0f};
+  }
+  // The occlusion search's layer counts the shader may take at pixel (x, y): its dFdx and dFdy are
+  // differences within the pixel's 2x2 quad, so the CPU's ray length in pixels is known to a few
+  // per cent; the two ends of that range, as parallaxLayers counts them.
+  std::array<int, 2> layersAt(int x, int y, glm::vec3 v, float depth) const {
+    const int x0 = x & ~1, y0 = y & ~1;
+    const glm::vec2 dx = floorUv(x0 + 1, y0) - floorUv(x0, y0), dy = floorUv(x0, y0 + 1) - floorUv(x0, y0);
+    return {parallaxLayers(v, depth, dx * 1.05f, dy * 1.05f), parallaxLayers(v, depth, dx * 0.95f, dy * 0.95f)};
   }
   // Where the ray through pixel (x, y) meets the plane y = 0 (the quad with the identity model).
   glm::vec3 floorHit(int x, int y) const {
@@ -217,7 +231,7 @@ TEST_F(Materials, ParallaxShiftsTheUvAsTheCpuSays) {
             const glm::vec3 V = glm::normalize(frame.cameraPos - p), v(V.x, -V.z, V.y);
             const glm::vec2 expected = mode == ParallaxMode::Off      ? uv
                                        : mode == ParallaxMode::Offset ? parallaxOffset(uv, v, m.parallaxDepth, below)
-                                                                      : parallaxOcclusion(uv, v, m.parallaxDepth, below);
+                                                                      : parallaxOcclusion(uv, v, m.parallaxDepth, below, layersAt(x, y, v, m.parallaxDepth)[0]);
             const glm::vec2 got = decodeUv(at(albedo, x, y));
             ASSERT_NEAR(got.x, expected.x, 1.5e-3f) << parallaxModeName(mode) << " at " << elevation << "/" << azimuth << " pixel " << x << "," << y;
             ASSERT_NEAR(got.y, expected.y, 1.5e-3f) << parallaxModeName(mode) << " at " << elevation << "/" << azimuth << " pixel " << x << "," << y;
@@ -229,6 +243,75 @@ TEST_F(Materials, ParallaxShiftsTheUvAsTheCpuSays) {
   }
   EXPECT_EQ(checked, 3 * 5 * 3 * 9);
   EXPECT_GT(clamped, 50) << "some views should lie below 30 degrees, where the clamp holds";
+}
+
+// The search takes a layer per pixel the ray spans on screen, not the angle's 8 to 32, where the
+// map is minified and the ray short on screen. The height field is thin walls, one texel wide
+// every 8 on a deep floor, in one DXT5 level (exact: two alpha values; no mip to blur the walls):
+// where the ray crosses a wall, a layer that lands on it stops the search there, and layers
+// further apart step over it, so the uv tells the layer count. Near the tents' edges the GPU's
+// 8-bit filter weights may tip a step either way, so most pixels, not all, must agree.
+TEST_F(Materials, TheOcclusionSearchTakesALayerPerPixelOfTheRay) {
+  constexpr int size = 256, period = 8;
+  DdsImage walls;
+  walls.format = BlockFormat::Dxt5;
+  walls.width = walls.height = size;
+  walls.levels = 1;
+  for (int by = 0; by < size / 4; ++by)
+    for (int bx = 0; bx < size / 4; ++bx) {
+      uint64_t indices = 0;  // 3 bits a texel: 0 = alpha0 (255, a wall), 1 = alpha1 (0)
+      for (int t = 0; t < 16; ++t) indices |= uint64_t((bx * 4 + t % 4) % period == 0 ? 0 : 1) << (3 * t);
+      walls.data.push_back(255), walls.data.push_back(0);
+      for (int i = 0; i < 6; ++i) walls.data.push_back(static_cast<uint8_t>(indices >> (8 * i)));
+      for (int i = 0; i < 8; ++i) walls.data.push_back(0);
+    }
+  ImageData heightImage;
+  heightImage.name = "walls.dds";
+  heightImage.dds = walls;
+  ImageData uvImage = constantImage({0, 0, 0, 255}, size);
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      uint8_t* p = &uvImage.rgba[(static_cast<size_t>(y) * size + x) * 4];
+      p[0] = static_cast<uint8_t>(x), p[1] = static_cast<uint8_t>(y);
+    }
+  const GpuTexture uvMap(uvImage, "Test.UvAlbedo"), heightMap(heightImage, "Test.Walls");
+  Material m;
+  m.albedo = glm::vec3(1.0f);
+  m.albedoMap = &uvMap;
+  m.heightMap = &heightMap;
+  m.parallaxDepth = 0.1f;
+  const auto wall = [](int k) { return ((k % size) + size) % size % period == 0 ? 1.0f : 0.0f; };
+  const auto below = [&](glm::vec2 uv) {
+    const float t = size * uv.x - 0.5f, k = std::floor(t);
+    return 1.0f - glm::mix(wall(static_cast<int>(k)), wall(static_cast<int>(k) + 1), t - k);
+  };
+  const auto decodeUv = [](glm::vec3 a) { return (glm::vec2(a) * 255.0f + 0.5f) / 256.0f; };
+  pass.settings.parallax = ParallaxMode::Occlusion;
+  int checked = 0, agree = 0, angleWouldAgree = 0;
+  for (const float elevation : {60.0f, 45.0f, 35.0f})
+    for (const float azimuth : {10.0f, 170.0f, 200.0f}) {
+      const float e = glm::radians(elevation), a = glm::radians(azimuth);
+      const glm::vec3 toEye(std::cos(e) * std::cos(a), std::sin(e), -std::cos(e) * std::sin(a));
+      render(floorQuad(), glm::mat4(1.0f), m, {0, 0, 0}, toEye, 2.5f, 30.0f);
+      for (int y = 2; y < H; y += 3)
+        for (int x = 2; x < W; x += 3) {
+          const glm::vec2 uv = floorUv(x, y);
+          if (uv.x < 0.1f || uv.x > 0.9f || uv.y < 0.1f || uv.y > 0.9f) continue;
+          const glm::vec3 V = glm::normalize(frame.cameraPos - floorHit(x, y)), v(V.x, -V.z, V.y);
+          const std::array<int, 2> layers = layersAt(x, y, v, m.parallaxDepth);
+          const glm::vec2 got = decodeUv(at(albedo, x, y));
+          bool ok = false;
+          for (const int n : layers) ok = ok || glm::distance(got, parallaxOcclusion(uv, v, m.parallaxDepth, below, n)) < 6e-3f;
+          const int byAngle = static_cast<int>(glm::mix(32.0f, 8.0f, clampViewAngle(v).z));
+          ASSERT_LT(layers[1], byAngle) << "the ray should span fewer pixels than the angle's layers here";
+          agree += ok;
+          angleWouldAgree += glm::distance(got, parallaxOcclusion(uv, v, m.parallaxDepth, below, byAngle)) < 6e-3f;
+          ++checked;
+        }
+    }
+  ASSERT_GT(checked, 200);
+  EXPECT_GT(agree, checked * 85 / 100) << "the GPU's uv should be the CPU's for the footprint's layers";
+  EXPECT_LT(angleWouldAgree, checked / 2) << "the angle's layer count should give another uv on many pixels";
 }
 
 // The clamp bounds the shift: at 12 degrees it is the shift at 30 degrees, not the 2.7 times
@@ -244,8 +327,17 @@ TEST(Parallax, ClampAndOcclusionOnTheCpu) {
   // 0.1 * below(u) = 0.5 - u, at u = 0.5 / 1.1.
   const glm::vec3 v45(std::cos(glm::radians(45.0f)), 0, std::sin(glm::radians(45.0f)));
   const auto ramp = [](glm::vec2 uv) { return uv.x; };
-  EXPECT_NEAR(parallaxOcclusion({0.5f, 0.5f}, v45, 0.1f, ramp).x, 0.5f / 1.1f, 1e-5f);
+  EXPECT_NEAR(parallaxOcclusion({0.5f, 0.5f}, v45, 0.1f, ramp, 8).x, 0.5f / 1.1f, 1e-5f);
   EXPECT_NEAR(parallaxOffset({0.5f, 0.5f}, v45, 0.1f, ramp).x, 0.45f, 1e-5f) << "the original's one-step guess";
+  // The ray in pixels: uv (0.05, 0.04) with 0.01 uv per pixel along x and 0.02 along y is (5, 2).
+  EXPECT_NEAR(rayPixels({0.05f, 0.04f}, {0.01f, 0.0f}, {0.0f, 0.02f}), std::sqrt(29.0f), 1e-5f);
+  EXPECT_NEAR(rayPixels({0.05f, 0.04f}, {0.0f, 0.01f}, {0.02f, 0.0f}), std::sqrt(4.0f * 4.0f + 2.5f * 2.5f), 1e-5f);
+  // Layers: one a pixel (45 degrees, depth 0.1: a ray of 0.1 uv, 9.5 pixels at 0.0105 uv each), the
+  // angle's count where the ray is longer, 4 where it is shorter or no footprint is known.
+  EXPECT_EQ(parallaxLayers(v45, 0.1f, {0.0105f, 0}, {0, 0.0105f}), 10);
+  EXPECT_EQ(parallaxLayers(v45, 0.1f, {0.001f, 0}, {0, 0.001f}), static_cast<int>(glm::mix(32.0f, 8.0f, v45.z)));
+  EXPECT_EQ(parallaxLayers(v45, 0.1f, {0.1f, 0}, {0, 0.1f}), 4);
+  EXPECT_EQ(parallaxLayers(grazing, 0.1f, {0, 0}, {0, 0}), 20) << "no footprint: the clamped angle's 20";
 }
 
 }  // namespace
