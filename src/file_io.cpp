@@ -5,6 +5,11 @@
 #include <cstring>
 #include <memory>
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 namespace ew {
 
 namespace {
@@ -40,6 +45,35 @@ bool readFile(const std::filesystem::path& path, std::vector<uint8_t>& bytes, st
     error = path.string() + ": read failed";
     return false;
   }
+  return true;
+}
+
+MappedFile::~MappedFile() {
+  if (size_ > 0) munmap(const_cast<uint8_t*>(data_), size_);
+}
+
+bool MappedFile::open(const std::filesystem::path& path, std::string& error) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    error = path.string() + ": " + std::strerror(errno);
+    return false;
+  }
+  struct stat st {};
+  const bool stated = fstat(fd, &st) == 0;
+  if (!stated || !S_ISREG(st.st_mode)) {
+    error = path.string() + (stated && S_ISDIR(st.st_mode) ? ": is a directory, not a file" : ": not a regular file");
+    ::close(fd);
+    return false;
+  }
+  void* p = st.st_size > 0 ? mmap(nullptr, static_cast<size_t>(st.st_size), PROT_READ, MAP_PRIVATE, fd, 0) : nullptr;
+  const int mapErrno = errno;
+  ::close(fd);  // the mapping keeps the file
+  if (p == MAP_FAILED) {
+    error = path.string() + ": cannot map (" + std::strerror(mapErrno) + ")";
+    return false;
+  }
+  data_ = static_cast<const uint8_t*>(p);
+  size_ = static_cast<size_t>(st.st_size);
   return true;
 }
 

@@ -148,8 +148,8 @@ bool writeMeshFile(const std::filesystem::path& path, const MeshFile& file, std:
 }
 
 bool loadMeshFile(const std::filesystem::path& path, MeshFile& out, std::string& error) {
-  std::vector<uint8_t> bytes;
-  return readFile(path, bytes, error) && decodeMesh(bytes, path.string(), out, error);
+  MappedFile file;
+  return file.open(path, error) && decodeMesh(file.bytes(), path.string(), out, error);
 }
 
 }  // namespace ew

@@ -174,6 +174,14 @@ TEST(MeshFormat, FilesRoundTripAndMissingOnesAreNamed) {
   EXPECT_EQ(error, (dir / "none.ewmesh").string() + ": No such file or directory");
   EXPECT_FALSE(loadMeshFile(dir, back, error));
   EXPECT_EQ(error, dir.string() + ": is a directory, not a file");
+  // Through the mapped file: empty, and cut short at a few places.
+  const std::vector<uint8_t> bytes = encodeMesh(f);
+  for (const size_t keep : {size_t(0), size_t(7), bytes.size() / 2, bytes.size() - 1}) {
+    ASSERT_TRUE(writeFileAtomic(dir / "cut.ewmesh", std::span(bytes).first(keep), error)) << error;
+    EXPECT_FALSE(loadMeshFile(dir / "cut.ewmesh", back, error)) << keep;
+    EXPECT_EQ(error.rfind((dir / "cut.ewmesh").string() + ": ", 0), 0u) << error;
+    EXPECT_TRUE(error.find(keep < 64 ? "too short" : "(truncated)") != std::string::npos) << keep << ": " << error;
+  }
   EXPECT_FALSE(writeMeshFile(dir / "no" / "such" / "dir.ewmesh", f, error));
   EXPECT_NE(error.find("cannot create"), std::string::npos);
   std::filesystem::remove_all(dir);
