@@ -7,6 +7,7 @@
 #include <GLFW/glfw3.h>
 #include <glm/gtc/constants.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -387,11 +388,14 @@ int run(const std::string& command, const Options& o) {
         std::fprintf(stderr, "edelweiss: to stop '%s'\n", tour.stops[to].name.c_str());
       }
       const auto now = std::chrono::steady_clock::now();
-      const float dt = std::chrono::duration<float>(now - last).count();
+      const float elapsed = std::chrono::duration<float>(now - last).count();
       last = now;
-      shown += dt;
+      shown += elapsed;
       if (o.seconds > 0 && shown > o.seconds) break;
-      if (!paused) t = std::fmod(t + dt, tourPath->duration());
+      // A stall does not skip part of the tour (advanceTourClock): under load the first frame's
+      // shader compiles took seconds, and the keys test's Right landed a stop further on.
+      const float dt = std::min(elapsed, static_cast<float>(ew::kMaxTourStep));
+      if (!paused) t = ew::advanceTourClock(t, elapsed, tourPath->duration());
       int w = 0, h = 0;
       context->framebufferSize(w, h);
       if (w <= 0 || h <= 0) {  // minimised: nothing to draw into

@@ -327,6 +327,10 @@ TourPose TourPath::at(double seconds) const {
   return pose;
 }
 
+double advanceTourClock(double t, double elapsed, double duration) {
+  return std::fmod(t + std::clamp(elapsed, 0.0, kMaxTourStep), duration);
+}
+
 std::vector<std::string> strayingPoses(const Tour& tour, const TourPath& path, glm::vec3 lo, glm::vec3 hi,
                                        std::span<const glm::vec4> spheres, float margin) {
   std::vector<std::string> lines;

@@ -72,6 +72,12 @@ struct TourPose {
 
 class TourPath;
 
+// The window's tour clock after a frame that took `elapsed` seconds, looping at `duration`: it
+// moves at most kMaxTourStep a frame, so a stall (shader compiles on a loaded llvmpipe took
+// seconds) does not skip part of the tour.
+constexpr double kMaxTourStep = 0.5;
+double advanceTourClock(double t, double elapsed, double duration);
+
 // Where the camera leaves the box [lo, hi] shrunk by `margin`, or comes within `margin` of a
 // sphere (xyz its centre, w its radius): one line for the first such moment of each dwell and
 // flight that does, naming the stop, the time and the eye; none when the path keeps to the room.

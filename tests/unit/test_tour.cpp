@@ -336,5 +336,13 @@ TEST(MuseumTour, KeepsToTheRoomAndOutOfTheStatues) {
 }
 #endif
 
+// The window's clock: real time a frame, but a stall moves it half a second at most; it loops.
+TEST(TourClock, AStallDoesNotSkipTheTour) {
+  EXPECT_DOUBLE_EQ(advanceTourClock(2.0, 0.1, 60.0), 2.1);
+  EXPECT_DOUBLE_EQ(advanceTourClock(2.0, 8.0, 60.0), 2.0 + kMaxTourStep) << "the first frame's compiles took 8 s";
+  EXPECT_NEAR(advanceTourClock(59.9, 0.2, 60.0), 0.1, 1e-9) << "it loops";
+  EXPECT_DOUBLE_EQ(advanceTourClock(2.0, -1.0, 60.0), 2.0) << "a clock that went back moves nothing";
+}
+
 }  // namespace
 }  // namespace ew
