@@ -11,7 +11,7 @@ namespace ew {
 
 // One read of the whole file. Returns false and sets `error` (naming the file) on failure.
 bool readFile(const std::filesystem::path& path, std::vector<uint8_t>& bytes, std::string& error);
-// The whole file mapped read-only: no copy, and the kernel maps the page cache 64 KiB a fault
+// The whole file mapped read-only: no copy into a buffer, and the kernel maps the page cache 64 KiB a fault
 // where a read into fresh memory faults every 4 KiB page (the museum's meshes, 19 MB, load in
 // half the time). An empty file gives no bytes. Returns false and sets `error` (naming the file)
 // on failure. A file cut short by another process while mapped would fault (SIGBUS) on access.

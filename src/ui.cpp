@@ -69,8 +69,8 @@ void Ui::layout(const UiInfo& info, int width, int height, float dt) {
     ImGui::SetNextWindowBgAlpha(0.55f);
   }
   if (stats && ImGui::Begin("Stats", nullptr, fixed)) {
-    // The lines shrunk to fit a small frame (the tour's counts at 160x90 ran off its right edge);
-    // the font's floor above keeps them legible wherever they fit.
+    // The lines shrunk to fit a small frame, below the font's floor above if need be (the tour's
+    // counts at 160x90 ran off its right edge).
     ImGui::SetWindowFontScale(1.0f);  // measured unscaled: the scale persists from the last frame
     float widest = 0.0f;
     for (const std::string& line : info.lines) widest = std::max(widest, ImGui::CalcTextSize(line.c_str()).x);
