@@ -22,10 +22,11 @@ vec2 parallaxOffset(sampler2D heightMap, vec2 uv, vec3 v, float depth, vec2 dx, 
 }
 
 // Layers of the occlusion search: more where the ray runs flat and long (8 looking straight down,
-// 32 at the clamp), but no more than one per pixel the ray spans on screen, and at least 4: a finer
-// search moves no pixel, and the floor seen across the hall spans a few pixels, not 20 layers
-// (the museum's G-buffer pass 15% faster on llvmpipe, 2.8% of the pixels changed, by 1/255 on the
-// mean). `dx`, `dy`: the uv's change per pixel; the ray's uv (a, b) solves a*dx + b*dy = ray.
+// 20 at the 30-degree clamp), but no more than one per pixel the ray spans on screen, and at
+// least 4: a finer search moves no pixel, and the floor seen across the hall spans a few pixels,
+// not 20 layers (the museum's G-buffer pass 15% faster on llvmpipe, 2.8% of the pixels changed,
+// by 1/255 on the mean). `dx`, `dy`: the uv's change per pixel; the ray's uv (a, b) solves
+// a*dx + b*dy = ray.
 float rayPixels(vec2 ray, vec2 dx, vec2 dy) {
   float det = dx.x * dy.y - dx.y * dy.x;
   if (!(abs(det) > 1e-20)) return 1e9;

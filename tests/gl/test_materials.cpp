@@ -1,4 +1,3 @@
-#include <array>
 // The geometry pass's material maps against the CPU: the normal map through the tangent frame
 // (RGB and DXT5_NM, either handedness, a mirrored instance), the specular map, an sRGB albedo
 // map, and parallax mapping (the original's offset and occlusion mapping, with the 30-degree
@@ -6,6 +5,7 @@
 // gives the plain surface.
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <array>
 #include <optional>
 
 #include "gbuffer.hpp"
@@ -17,10 +17,12 @@ namespace {
 
 // A 2 x 2 m square on the floor plane facing +y, uv 0..1: x = -1 + 2u, z = 1 - 2v, so the
 // tangent (+u) is +x and the bitangent (+v) is -z.
-MeshData floorQuad(float handedness = 1.0f) {
+// With `mirrorU` the map is laid on mirrored (u = 1 - u at the same place): the tangent is -x, and
+// the uv's footprint on screen has the other orientation (a negative determinant).
+MeshData floorQuad(float handedness = 1.0f, bool mirrorU = false) {
   MeshData m;
   const glm::vec2 uv[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-  for (const glm::vec2 t : uv) m.vertices.push_back({{-1 + 2 * t.x, 0, 1 - 2 * t.y}, {0, 1, 0}, {}, t});
+  for (const glm::vec2 t : uv) m.vertices.push_back({{-1 + 2 * t.x, 0, 1 - 2 * t.y}, {0, 1, 0}, {}, {mirrorU ? 1 - t.x : t.x, t.y}});
   m.indices = {0, 1, 2, 0, 2, 3};
   computeTangents(m);
   for (Vertex& v : m.vertices) v.tangent.w *= handedness;  // a map authored the other way round
@@ -80,10 +82,11 @@ protected:
     const size_t i = (static_cast<size_t>(y) * W + x) * 4;
     return {buffer[i], buffer[i + 1], buffer[i + 2]};
   }
-  // The uv of the floor quad where pixel (x, y) sees it.
+  // The uv of the floor quad (mirrored in u with `mirroredU`) where pixel (x, y) sees it.
   glm::vec2 floorUv(int x, int y) const {
     const glm::vec3 p = floorHit(x, y);
-    return {(p.x + 1.0f) / 2.0f, (1.0f - p.z) / 2.0f};
+    const float u = (p.x + 1.0f) / 2.0f;
+    return {mirroredU ? 1.0f - u : u, (1.0f - p.z) / 2.0f};
   }
   // The occlusion search's layer counts the shader may take at pixel (x, y): its dFdx and dFdy are
   // differences within the pixel's 2x2 quad, so the CPU's ray length in pixels is known to a few
@@ -105,6 +108,7 @@ protected:
   GBufferPass pass;
   FrameInputs frame;
   std::optional<GpuMesh> gpuMesh;
+  bool mirroredU = false;  // floorUv's quad: floorQuad(.., true)
   std::vector<float> albedo, normal, spec, depth;
 };
 
@@ -245,12 +249,14 @@ TEST_F(Materials, ParallaxShiftsTheUvAsTheCpuSays) {
   EXPECT_GT(clamped, 50) << "some views should lie below 30 degrees, where the clamp holds";
 }
 
-// The search takes a layer per pixel the ray spans on screen, not the angle's 8 to 32, where the
-// map is minified and the ray short on screen. The height field is thin walls, one texel wide
-// every 8 on a deep floor, in one DXT5 level (exact: two alpha values; no mip to blur the walls):
-// where the ray crosses a wall, a layer that lands on it stops the search there, and layers
-// further apart step over it, so the uv tells the layer count. Near the tents' edges the GPU's
-// 8-bit filter weights may tip a step either way, so most pixels, not all, must agree.
+// The search takes a layer per pixel the ray spans on screen, not the angle's 8 to 20, where the
+// map is minified and the ray short on screen, and the angle's count where the ray is longer (the
+// camera close). The height field is thin walls, one texel wide every 8 on a deep floor, in one
+// DXT5 level (exact: two alpha values; no mip to blur the walls): where the ray crosses a wall, a
+// layer that lands on it stops the search there, and layers further apart step over it, so the uv
+// tells the layer count. The map is laid both ways round: mirrored in u, the uv's footprint on
+// screen has a negative determinant. Near the tents' edges the GPU's 8-bit filter weights may tip
+// a step either way, so most pixels (9 in 10: 93% do, 85% with one layer fewer), not all, must agree.
 TEST_F(Materials, TheOcclusionSearchTakesALayerPerPixelOfTheRay) {
   constexpr int size = 256, period = 8;
   DdsImage walls;
@@ -287,31 +293,41 @@ TEST_F(Materials, TheOcclusionSearchTakesALayerPerPixelOfTheRay) {
   };
   const auto decodeUv = [](glm::vec3 a) { return (glm::vec2(a) * 255.0f + 0.5f) / 256.0f; };
   pass.settings.parallax = ParallaxMode::Occlusion;
-  int checked = 0, agree = 0, angleWouldAgree = 0;
-  for (const float elevation : {60.0f, 45.0f, 35.0f})
-    for (const float azimuth : {10.0f, 170.0f, 200.0f}) {
-      const float e = glm::radians(elevation), a = glm::radians(azimuth);
-      const glm::vec3 toEye(std::cos(e) * std::cos(a), std::sin(e), -std::cos(e) * std::sin(a));
-      render(floorQuad(), glm::mat4(1.0f), m, {0, 0, 0}, toEye, 2.5f, 30.0f);
-      for (int y = 2; y < H; y += 3)
-        for (int x = 2; x < W; x += 3) {
-          const glm::vec2 uv = floorUv(x, y);
-          if (uv.x < 0.1f || uv.x > 0.9f || uv.y < 0.1f || uv.y > 0.9f) continue;
-          const glm::vec3 V = glm::normalize(frame.cameraPos - floorHit(x, y)), v(V.x, -V.z, V.y);
-          const std::array<int, 2> layers = layersAt(x, y, v, m.parallaxDepth);
-          const glm::vec2 got = decodeUv(at(albedo, x, y));
-          bool ok = false;
-          for (const int n : layers) ok = ok || glm::distance(got, parallaxOcclusion(uv, v, m.parallaxDepth, below, n)) < 6e-3f;
-          const int byAngle = static_cast<int>(glm::mix(32.0f, 8.0f, clampViewAngle(v).z));
-          ASSERT_LT(layers[1], byAngle) << "the ray should span fewer pixels than the angle's layers here";
-          agree += ok;
-          angleWouldAgree += glm::distance(got, parallaxOcclusion(uv, v, m.parallaxDepth, below, byAngle)) < 6e-3f;
-          ++checked;
+  for (const bool mirror : {false, true})
+    for (const bool close : {false, true}) {
+      mirroredU = mirror;
+      int checked = 0, agree = 0, angleWouldAgree = 0;
+      for (const float elevation : {60.0f, 45.0f, 35.0f})
+        for (const float azimuth : {10.0f, 170.0f, 200.0f}) {
+          const float e = glm::radians(elevation), a = glm::radians(azimuth);
+          const glm::vec3 toEye(std::cos(e) * std::cos(a), std::sin(e), -std::cos(e) * std::sin(a));
+          render(floorQuad(1.0f, mirror), glm::mat4(1.0f), m, {0, 0, 0}, toEye, close ? 0.6f : 2.5f, close ? 10.0f : 30.0f);
+          for (int y = 2; y < H; y += 3)
+            for (int x = 2; x < W; x += 3) {
+              const glm::vec2 uv = floorUv(x, y);
+              if (uv.x < 0.1f || uv.x > 0.9f || uv.y < 0.1f || uv.y > 0.9f) continue;
+              // The eye in tangent space: T = +x (-x mirrored), B = -z, N = +y.
+              const glm::vec3 V = glm::normalize(frame.cameraPos - floorHit(x, y)), v(mirror ? -V.x : V.x, -V.z, V.y);
+              const std::array<int, 2> layers = layersAt(x, y, v, m.parallaxDepth);
+              const glm::vec2 got = decodeUv(at(albedo, x, y));
+              bool ok = false;
+              for (const int n : layers) ok = ok || glm::distance(got, parallaxOcclusion(uv, v, m.parallaxDepth, below, n)) < 6e-3f;
+              const int byAngle = static_cast<int>(glm::mix(32.0f, 8.0f, clampViewAngle(v).z));
+              if (close)
+                ASSERT_EQ(layers[0], byAngle) << "the ray should span more pixels than the angle's layers here";
+              else
+                ASSERT_LT(layers[1], byAngle) << "the ray should span fewer pixels than the angle's layers here";
+              agree += ok;
+              angleWouldAgree += glm::distance(got, parallaxOcclusion(uv, v, m.parallaxDepth, below, byAngle)) < 6e-3f;
+              ++checked;
+            }
         }
+      SCOPED_TRACE(std::string(mirror ? "mirrored" : "plain") + (close ? ", close" : ", far"));
+      ASSERT_GT(checked, 200);
+      EXPECT_GT(agree, checked * 90 / 100) << "the GPU's uv should be the CPU's for the footprint's layers";
+      if (!close) EXPECT_LT(angleWouldAgree, checked / 2) << "the angle's layer count should give another uv on many pixels";
     }
-  ASSERT_GT(checked, 200);
-  EXPECT_GT(agree, checked * 85 / 100) << "the GPU's uv should be the CPU's for the footprint's layers";
-  EXPECT_LT(angleWouldAgree, checked / 2) << "the angle's layer count should give another uv on many pixels";
+  mirroredU = false;
 }
 
 // The clamp bounds the shift: at 12 degrees it is the shift at 30 degrees, not the 2.7 times
