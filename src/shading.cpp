@@ -131,7 +131,9 @@ glm::vec3 clampViewAngle(glm::vec3 v) {
 float rayPixels(glm::vec2 ray, glm::vec2 dx, glm::vec2 dy) {
   const float det = dx.x * dy.y - dx.y * dy.x;
   if (!(std::abs(det) > 1e-20f)) return 1e9f;  // no footprint: the angle alone decides
-  return glm::length(glm::vec2(dy.y * ray.x - dy.x * ray.y, dx.x * ray.y - dx.y * ray.x) / det);
+  // inf - inf where the footprint is infinite: NaN, whose int conversion is undefined.
+  const float pixels = glm::length(glm::vec2(dy.y * ray.x - dy.x * ray.y, dx.x * ray.y - dx.y * ray.x) / det);
+  return pixels < 1e9f ? pixels : 1e9f;
 }
 
 int parallaxLayers(glm::vec3 v, float depth, glm::vec2 dx, glm::vec2 dy) {

@@ -70,9 +70,10 @@ float srgbDecode(float encoded);
 // height field lies there, 0..1 (1 - the height map's value).
 glm::vec3 clampViewAngle(glm::vec3 v);  // to at least 30 degrees above the surface
 glm::vec2 parallaxOffset(glm::vec2 uv, glm::vec3 v, float depth, const std::function<float(glm::vec2)>& below);
-// The occlusion search's layers for the view `v` (clamped first): 8 looking straight down to 32 at the
-// clamp, but no more than one per pixel the ray spans on screen, and at least 4. `dx` and `dy` are
-// the uv's change from one pixel to the next (dFdx, dFdy).
+// The occlusion search's layers for the view `v` (clamped first): 8 looking straight down to 20 at the
+// 30-degree clamp, but no more than one per pixel the ray spans on screen, and at least 4. `dx` and
+// `dy` are the uv's change from one pixel to the next (dFdx, dFdy). rayPixels is 1e9 (the angle
+// decides) where the footprint is degenerate or not finite (a quad's helper pixels can make it so).
 float rayPixels(glm::vec2 ray, glm::vec2 dx, glm::vec2 dy);
 int parallaxLayers(glm::vec3 v, float depth, glm::vec2 dx, glm::vec2 dy);
 glm::vec2 parallaxOcclusion(glm::vec2 uv, glm::vec3 v, float depth, const std::function<float(glm::vec2)>& below, int layers);

@@ -30,7 +30,10 @@ vec2 parallaxOffset(sampler2D heightMap, vec2 uv, vec3 v, float depth, vec2 dx, 
 float rayPixels(vec2 ray, vec2 dx, vec2 dy) {
   float det = dx.x * dy.y - dx.y * dy.x;
   if (!(abs(det) > 1e-20)) return 1e9;
-  return length(vec2(dy.y * ray.x - dy.x * ray.y, dx.x * ray.y - dx.y * ray.x) / det);
+  // An infinite footprint (a helper pixel's uv, extrapolated without bound) gives inf - inf: NaN
+  // would reach int(), undefined; the angle decides there, as without a footprint.
+  float pixels = length(vec2(dy.y * ray.x - dy.x * ray.y, dx.x * ray.y - dx.y * ray.x) / det);
+  return pixels < 1e9 ? pixels : 1e9;
 }
 
 int parallaxLayers(vec3 v, float depth, vec2 dx, vec2 dy) {

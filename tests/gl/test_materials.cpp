@@ -6,6 +6,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <array>
+#include <limits>
 #include <optional>
 
 #include "gbuffer.hpp"
@@ -354,6 +355,13 @@ TEST(Parallax, ClampAndOcclusionOnTheCpu) {
   EXPECT_EQ(parallaxLayers(v45, 0.1f, {0.001f, 0}, {0, 0.001f}), static_cast<int>(glm::mix(32.0f, 8.0f, v45.z)));
   EXPECT_EQ(parallaxLayers(v45, 0.1f, {0.1f, 0}, {0, 0.1f}), 4);
   EXPECT_EQ(parallaxLayers(grazing, 0.1f, {0, 0}, {0, 0}), 20) << "no footprint: the clamped angle's 20";
+  // A footprint that is not finite (helper pixels' uv extrapolated without bound): the angle's
+  // count, as without one, never a NaN through the int conversion.
+  const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(rayPixels({0.05f, 0.0f}, {inf, 0}, {0, 0.01f}), 1e9f);
+  EXPECT_EQ(rayPixels({0.05f, 0.04f}, {nan, 0}, {0, 0.01f}), 1e9f);
+  EXPECT_EQ(parallaxLayers(v45, 0.1f, {inf, 0}, {0, 0.01f}), static_cast<int>(glm::mix(32.0f, 8.0f, v45.z)));
+  EXPECT_EQ(parallaxLayers(v45, 0.1f, {0.01f, 0}, {0, nan}), static_cast<int>(glm::mix(32.0f, 8.0f, v45.z)));
 }
 
 }  // namespace
