@@ -53,7 +53,9 @@ MappedFile::~MappedFile() {
 }
 
 bool MappedFile::open(const std::filesystem::path& path, std::string& error) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: a FIFO would otherwise block open() until a writer comes (it is refused below as
+  // not a regular file); on a regular file the flag changes nothing.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) {
     error = path.string() + ": " + std::strerror(errno);
     return false;

@@ -1,9 +1,16 @@
 // The binary mesh and DDS loaders: round trips, every truncation, damaged and crafted files.
 #include <gtest/gtest.h>
 
+#include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
+#include <future>
 #include <limits>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "dds.hpp"
 #include "file_io.hpp"
@@ -182,6 +189,26 @@ TEST(MeshFormat, FilesRoundTripAndMissingOnesAreNamed) {
     EXPECT_EQ(error.rfind((dir / "cut.ewmesh").string() + ": ", 0), 0u) << error;
     EXPECT_TRUE(error.find(keep < 64 ? "too short" : "(truncated)") != std::string::npos) << keep << ": " << error;
   }
+  // A file it may not read (root reads any: the check holds for other users only).
+  ASSERT_TRUE(writeFileAtomic(dir / "locked.ewmesh", bytes, error)) << error;
+  std::filesystem::permissions(dir / "locked.ewmesh", std::filesystem::perms::none);
+  if (::geteuid() != 0) {
+    EXPECT_FALSE(loadMeshFile(dir / "locked.ewmesh", back, error));
+    EXPECT_EQ(error, (dir / "locked.ewmesh").string() + ": Permission denied");
+  }
+  // A FIFO: named, not waited on for a writer that never comes (open() blocked there). Should it
+  // block, the test opens the writer end itself so that it ends, red.
+  const auto fifo = dir / "fifo.ewmesh";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0) << std::strerror(errno);
+  auto loading = std::async(std::launch::async, [&] {
+    MeshFile m;
+    std::string e;
+    return loadMeshFile(fifo, m, e) ? std::string("loaded") : e;
+  });
+  const bool returned = loading.wait_for(std::chrono::seconds(5)) == std::future_status::ready;
+  if (!returned) ::close(::open(fifo.c_str(), O_WRONLY | O_NONBLOCK));
+  EXPECT_TRUE(returned) << "loadMeshFile waited for a writer on the FIFO";
+  EXPECT_EQ(loading.get(), fifo.string() + ": not a regular file");
   EXPECT_FALSE(writeMeshFile(dir / "no" / "such" / "dir.ewmesh", f, error));
   EXPECT_NE(error.find("cannot create"), std::string::npos);
   std::filesystem::remove_all(dir);
