@@ -161,8 +161,8 @@ std::vector<double> tourFrameTimes(const ew::TourPath& path, const ew::Tour& tou
   std::vector<double> times;
   for (int f = 0; f < static_cast<int>(std::ceil(length * o.fps - 1e-9)); ++f) times.push_back(begin + f / static_cast<double>(o.fps));
   if (o.frames > 0 && static_cast<size_t>(o.frames) < times.size()) times.resize(static_cast<size_t>(o.frames));
-  if (o.seconds > 0)
-    while (!times.empty() && times.back() - begin >= o.seconds - 1e-9) times.pop_back();
+  if (o.seconds > 0)  // the first frame stays: a --seconds under the tolerance left none (ffmpeg failed)
+    while (times.size() > 1 && times.back() - begin >= o.seconds - 1e-9) times.pop_back();
   return times;
 }
 

@@ -197,6 +197,8 @@ cli_tour(tour_goes_on_headless_without_a_display 2 ENV DISPLAY=:4711
 # --seconds, meant for the window, bounds the tour that went headless too (it rendered the whole
 # tour): 0.5 s at 10 frames a second.
 cli_tour(tour_without_a_display_keeps_to_its_seconds 5 BY_SECONDS ENV DISPLAY=:4711 ARGS --seconds 0.5 --fps 10)
+# Any --seconds above 0 keeps the first frame (under 1e-9 s the tour had none, and ffmpeg failed).
+cli_tour(tour_keeps_its_first_frame_at_any_seconds 1 BY_SECONDS ARGS --seconds 1e-12 --fps 10)
 cli_fails(names_a_bad_tour_line "bad_tour.txt:5:11: 'look' needs 3 numbers, found 2 values"
           ARGS --headless tour --tour ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_tour.txt)
 # An empty --stop (a ;-list cannot carry an empty argument, so through sh): one message, exit > 0.
