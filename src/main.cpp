@@ -148,6 +148,7 @@ std::vector<size_t> chosenStops(const ew::Tour& tour, const std::string& stop) {
 // The tour's camera at one moment.
 ew::Camera tourCamera(const ew::Scene& scene, const ew::TourPose& pose) {
   ew::Camera c = scene.camera;
+  c.fovY = scene.tourFovY;
   c.position = pose.eye;
   c.target = pose.look;
   return c;

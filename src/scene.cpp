@@ -145,7 +145,8 @@ Scene makeScene(SceneData&& data, std::string name) {
   if (shell) {
     s.camera.position = {centre.x, s.room.min.y + 0.87f * extent.y, s.room.max.z - 0.01f * extent.z};
     s.camera.target = {centre.x, s.room.min.y + 0.07f * extent.y, centre.z - 0.07f * extent.z};
-    s.camera.fovY = glm::radians(66.0f);
+    s.camera.fovY = glm::radians(74.0f);  // at 16:9, 66 cut the dragons' head and tail
+    s.tourFovY = glm::radians(66.0f);
     s.camera.farZ = 2.0f * glm::length(extent);
   } else {
     const float radius = std::max(0.5f * glm::length(extent), 1e-3f);

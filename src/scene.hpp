@@ -68,7 +68,10 @@ struct Scene {
   PointLight light;
   glm::vec3 ambient{0.03f};
   Aabb room;  // the receivers: the room's box, or the scene's bounds
-  Camera camera;
+  Camera camera;  // the overview, `frame`'s camera without --eye/--look
+  // The tour's field of view: its stops were framed at the camera's old 66 degrees; the overview
+  // widened to 74 so that it holds both dragons at 16:9.
+  float tourFovY = glm::radians(60.0f);
   std::vector<std::string> warnings;  // from the loader, one line each
 
   std::vector<BoundingSphere> shadowCasters() const;

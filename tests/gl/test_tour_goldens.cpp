@@ -44,6 +44,7 @@ TEST_F(TourGolden, EveryStopMatchesItsGolden) {
     const TourPose pose = path.at(t);
     renderer.effects = withSwitches(Effects{}, pose.switches);
     Camera camera = museum_->camera;
+    camera.fovY = museum_->tourFovY;  // as the tour (tourCamera)
     camera.position = pose.eye;
     camera.target = pose.look;
     const TexId ldr = renderer.render(*museum_, camera, 320, 180, nullptr, t);
@@ -70,6 +71,7 @@ protected:
     renderer_.effects = withSwitches(Effects{}, pose.switches);
     setEffect(renderer_.effects, effect, on);
     Camera camera = museum_->camera;
+    camera.fovY = museum_->tourFovY;  // as the tour (tourCamera)
     camera.position = pose.eye;
     camera.target = pose.look;
     const TexId ldr = renderer_.render(*museum_, camera, W, H, nullptr, t);
