@@ -25,6 +25,11 @@ bool readFile(const std::filesystem::path& path, std::vector<uint8_t>& bytes, st
     error = path.string() + ": is a directory, not a file";
     return false;
   }
+  // A FIFO's open would wait for a writer (a DDS or glTF buffer named so hung the loader).
+  if (const auto st = std::filesystem::status(path, ec); !ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
+    error = path.string() + ": not a regular file";
+    return false;
+  }
   File f(std::fopen(path.c_str(), "rb"));
   if (!f) {
     error = path.string() + ": " + std::strerror(errno);

@@ -209,6 +209,16 @@ TEST(MeshFormat, FilesRoundTripAndMissingOnesAreNamed) {
   if (!returned) ::close(::open(fifo.c_str(), O_WRONLY | O_NONBLOCK));
   EXPECT_TRUE(returned) << "loadMeshFile waited for a writer on the FIFO";
   EXPECT_EQ(loading.get(), fifo.string() + ": not a regular file");
+  // The same for readFile (the DDS textures and glTF buffers).
+  auto reading = std::async(std::launch::async, [&] {
+    std::vector<uint8_t> bytes;
+    std::string e;
+    return readFile(fifo, bytes, e) ? std::string("read") : e;
+  });
+  const bool read = reading.wait_for(std::chrono::seconds(5)) == std::future_status::ready;
+  if (!read) ::close(::open(fifo.c_str(), O_WRONLY | O_NONBLOCK));
+  EXPECT_TRUE(read) << "readFile waited for a writer on the FIFO";
+  EXPECT_EQ(reading.get(), fifo.string() + ": not a regular file");
   EXPECT_FALSE(writeMeshFile(dir / "no" / "such" / "dir.ewmesh", f, error));
   EXPECT_NE(error.find("cannot create"), std::string::npos);
   std::filesystem::remove_all(dir);
