@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -472,7 +474,12 @@ int main(int argc, char** argv) {
   tour->add_option("--out", o.out, "Headless: directory for the frames and the video (default ./tour)");
   tour->add_option("--fps", o.fps, "Headless: frames per second of tour time (default 30)")->check(CLI::Range(1, 240));
   tour->add_option("--frames", o.frames, "Headless: stop after this many frames")->check(CLI::Range(1, 1000000));
-  tour->add_option("--seconds", o.seconds, "Close after this many seconds (headless: of tour time)");
+  tour->add_option("--seconds", o.seconds, "Close after this many seconds (headless: of tour time)")->check([](const std::string& v) {
+    // CLI11's own PositiveNumber names a range up to DBL_MAX in 300 digits.
+    char* end = nullptr;
+    const double x = std::strtod(v.c_str(), &end);
+    return end != v.c_str() && *end == '\0' && x > 0.0 && std::isfinite(x) ? std::string() : "needs a positive number of seconds, not '" + v + "'";
+  });
   auto* tourDump = tour->add_option("--dump-exr", o.dumpExr, "Headless: write every buffer of frame --frame into DIR/frame_NNNNN.exr "
                                                                "(no PNGs)");
   auto* dumpFrame = tour->add_option("--frame", o.dumpFrame, "With --dump-exr: the frame, numbered as the PNGs (0 = the first; at --fps)")

@@ -196,6 +196,9 @@ cli_tour(tour_goes_on_headless_without_a_display 2 ENV DISPLAY=:4711
          EXPECT "no display answers at DISPLAY=:4711 \\(glfwInit failed\\); going on headless")
 # --seconds, meant for the window, bounds the tour that went headless too (it rendered the whole
 # tour): 0.5 s at 10 frames a second.
+cli_fails(names_a_seconds_that_is_not_positive "--seconds: needs a positive number of seconds, not '-1'"
+          ARGS --headless --width 32 --height 18 --scene test-room tour --frames 1 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_seconds
+               --seconds -1)
 cli_tour(tour_without_a_display_keeps_to_its_seconds 5 BY_SECONDS ENV DISPLAY=:4711 ARGS --seconds 0.5 --fps 10)
 # Any --seconds above 0 keeps the first frame (under 1e-9 s the tour had none, and ffmpeg failed).
 cli_tour(tour_keeps_its_first_frame_at_any_seconds 1 BY_SECONDS ARGS --seconds 1e-12 --fps 10)
