@@ -55,6 +55,19 @@ ImageData constantDxt5(uint8_t a, uint8_t g6) {
   return img;
 }
 
+// An albedo map whose red and green hold the texel's own column and row, so the albedo a pixel
+// shows is the uv it was fetched at (decodeUv).
+ImageData uvCodedImage(int size) {
+  ImageData img = constantImage({0, 0, 0, 255}, size);
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      uint8_t* p = &img.rgba[(static_cast<size_t>(y) * size + x) * 4];
+      p[0] = static_cast<uint8_t>(x), p[1] = static_cast<uint8_t>(y);
+    }
+  return img;
+}
+glm::vec2 decodeUv(glm::vec3 albedo) { return (glm::vec2(albedo) * 255.0f + 0.5f) / 256.0f; }
+
 class Materials : public test::GlTest {
 protected:
   static constexpr int W = 33, H = 33;  // odd: the centre pixel looks exactly at the target
@@ -204,13 +217,10 @@ TEST_F(Materials, AlbedoMapIsDecodedFromSrgb) {
 // the height field everywhere. The camera looks closely (magnified: level 0 only) at the middle
 // of the square from several elevations and azimuths, including ones below 30 degrees.
 TEST_F(Materials, ParallaxShiftsTheUvAsTheCpuSays) {
-  ImageData uvImage = constantImage({0, 0, 0, 255}, 256), heightImage = constantImage({0, 0, 0, 0}, 256);
+  const ImageData uvImage = uvCodedImage(256);
+  ImageData heightImage = constantImage({0, 0, 0, 0}, 256);
   for (int y = 0; y < 256; ++y)
-    for (int x = 0; x < 256; ++x) {
-      uint8_t* p = &uvImage.rgba[(static_cast<size_t>(y) * 256 + x) * 4];
-      p[0] = static_cast<uint8_t>(x), p[1] = static_cast<uint8_t>(y);
-      heightImage.rgba[(static_cast<size_t>(y) * 256 + x) * 4 + 3] = static_cast<uint8_t>(x);
-    }
+    for (int x = 0; x < 256; ++x) heightImage.rgba[(static_cast<size_t>(y) * 256 + x) * 4 + 3] = static_cast<uint8_t>(x);
   const GpuTexture uvMap(uvImage, "Test.UvAlbedo"), heightMap(heightImage, "Test.Height");
   Material m;
   m.albedo = glm::vec3(1.0f);
@@ -219,7 +229,6 @@ TEST_F(Materials, ParallaxShiftsTheUvAsTheCpuSays) {
   m.parallaxDepth = 0.08f;
   // The maps' values as functions of uv: texel k holds k / 255 at uv (k + 0.5) / 256.
   const auto below = [](glm::vec2 uv) { return 1.0f - (256.0f * uv.x - 0.5f) / 255.0f; };
-  const auto decodeUv = [](glm::vec3 a) { return (glm::vec2(a) * 255.0f + 0.5f) / 256.0f; };
   int checked = 0, clamped = 0;
   for (const ParallaxMode mode : {ParallaxMode::Offset, ParallaxMode::Occlusion, ParallaxMode::Off}) {
     pass.settings.parallax = mode;
@@ -275,12 +284,7 @@ TEST_F(Materials, TheOcclusionSearchTakesALayerPerPixelOfTheRay) {
   ImageData heightImage;
   heightImage.name = "walls.dds";
   heightImage.dds = walls;
-  ImageData uvImage = constantImage({0, 0, 0, 255}, size);
-  for (int y = 0; y < size; ++y)
-    for (int x = 0; x < size; ++x) {
-      uint8_t* p = &uvImage.rgba[(static_cast<size_t>(y) * size + x) * 4];
-      p[0] = static_cast<uint8_t>(x), p[1] = static_cast<uint8_t>(y);
-    }
+  const ImageData uvImage = uvCodedImage(size);
   const GpuTexture uvMap(uvImage, "Test.UvAlbedo"), heightMap(heightImage, "Test.Walls");
   Material m;
   m.albedo = glm::vec3(1.0f);
@@ -292,7 +296,6 @@ TEST_F(Materials, TheOcclusionSearchTakesALayerPerPixelOfTheRay) {
     const float t = size * uv.x - 0.5f, k = std::floor(t);
     return 1.0f - glm::mix(wall(static_cast<int>(k)), wall(static_cast<int>(k) + 1), t - k);
   };
-  const auto decodeUv = [](glm::vec3 a) { return (glm::vec2(a) * 255.0f + 0.5f) / 256.0f; };
   pass.settings.parallax = ParallaxMode::Occlusion;
   for (const bool mirror : {false, true})
     for (const bool close : {false, true}) {

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <future>
 #include <limits>
 
@@ -200,25 +201,24 @@ TEST(MeshFormat, FilesRoundTripAndMissingOnesAreNamed) {
   // block, the test opens the writer end itself so that it ends, red.
   const auto fifo = dir / "fifo.ewmesh";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0) << std::strerror(errno);
-  auto loading = std::async(std::launch::async, [&] {
+  const auto openFifo = [&](const char* what, const std::function<bool(std::string&)>& load) {
+    auto loading = std::async(std::launch::async, [&] {
+      std::string e;
+      return load(e) ? std::string("loaded") : e;
+    });
+    const bool returned = loading.wait_for(std::chrono::seconds(5)) == std::future_status::ready;
+    if (!returned) ::close(::open(fifo.c_str(), O_WRONLY | O_NONBLOCK));
+    EXPECT_TRUE(returned) << what << " waited for a writer on the FIFO";
+    EXPECT_EQ(loading.get(), fifo.string() + ": not a regular file") << what;
+  };
+  openFifo("loadMeshFile", [&](std::string& e) {
     MeshFile m;
-    std::string e;
-    return loadMeshFile(fifo, m, e) ? std::string("loaded") : e;
+    return loadMeshFile(fifo, m, e);
   });
-  const bool returned = loading.wait_for(std::chrono::seconds(5)) == std::future_status::ready;
-  if (!returned) ::close(::open(fifo.c_str(), O_WRONLY | O_NONBLOCK));
-  EXPECT_TRUE(returned) << "loadMeshFile waited for a writer on the FIFO";
-  EXPECT_EQ(loading.get(), fifo.string() + ": not a regular file");
-  // The same for readFile (the DDS textures and glTF buffers).
-  auto reading = std::async(std::launch::async, [&] {
+  openFifo("readFile", [&](std::string& e) {  // the DDS textures and glTF buffers
     std::vector<uint8_t> bytes;
-    std::string e;
-    return readFile(fifo, bytes, e) ? std::string("read") : e;
+    return readFile(fifo, bytes, e);
   });
-  const bool read = reading.wait_for(std::chrono::seconds(5)) == std::future_status::ready;
-  if (!read) ::close(::open(fifo.c_str(), O_WRONLY | O_NONBLOCK));
-  EXPECT_TRUE(read) << "readFile waited for a writer on the FIFO";
-  EXPECT_EQ(reading.get(), fifo.string() + ": not a regular file");
   EXPECT_FALSE(writeMeshFile(dir / "no" / "such" / "dir.ewmesh", f, error));
   EXPECT_NE(error.find("cannot create"), std::string::npos);
   std::filesystem::remove_all(dir);
