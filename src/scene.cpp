@@ -3,11 +3,16 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
+#include <cmath>
 
 namespace ew {
 
 glm::mat4 Camera::view() const { return glm::lookAt(position, target, glm::vec3(0, 1, 0)); }
-glm::mat4 Camera::proj(float aspect) const { return glm::perspective(fovY, aspect, nearZ, farZ); }
+float Camera::fovYAt(float aspect) const {
+  if (!(aspect > 0.0f) || aspect >= minAspect) return fovY;
+  return std::min(2.0f * std::atan(std::tan(0.5f * fovY) * minAspect / aspect), glm::radians(170.0f));
+}
+glm::mat4 Camera::proj(float aspect) const { return glm::perspective(fovYAt(aspect), aspect, nearZ, farZ); }
 
 BoundingSphere worldBounds(const DrawItem& item) { return placeBounds(item.mesh->bounds(), item.mesh->box(), item.model); }
 
@@ -146,6 +151,7 @@ Scene makeScene(SceneData&& data, std::string name) {
     s.camera.position = {centre.x, s.room.min.y + 0.87f * extent.y, s.room.max.z - 0.01f * extent.z};
     s.camera.target = {centre.x, s.room.min.y + 0.07f * extent.y, centre.z - 0.07f * extent.z};
     s.camera.fovY = glm::radians(74.0f);  // at 16:9, 66 cut the dragons' head and tail
+    s.camera.minAspect = 16.0f / 9.0f;      // and narrower frames keep 16:9's sides
     s.tourFovY = glm::radians(66.0f);
     s.camera.farZ = 2.0f * glm::length(extent);
   } else {

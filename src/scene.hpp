@@ -45,8 +45,14 @@ BoundingSphere worldBounds(const DrawItem& item);
 struct Camera {
   glm::vec3 position{0.0f, 1.7f, 5.0f};
   glm::vec3 target{0.0f};
-  float fovY = glm::radians(60.0f);
+  float fovY = glm::radians(60.0f);  // vertical, in a frame at least minAspect wide
+  // The narrowest frame (width / height) that fovY is meant for. A narrower one gets a taller
+  // field, so that its horizontal one stays what fovY gives at minAspect: what a view holds at
+  // its sides stays in view in a square or portrait window (the overview's dragons). At most 170
+  // degrees. 0 keeps fovY at every aspect.
+  float minAspect = 1.0f;
   float nearZ = 0.05f, farZ = 60.0f;
+  float fovYAt(float aspect) const;
   glm::mat4 view() const;
   glm::mat4 proj(float aspect) const;
 };

@@ -53,6 +53,41 @@ TEST_F(TourGolden, EveryStopMatchesItsGolden) {
   }
 }
 
+// `frame` without --eye/--look: the overview sees every statue, pedestal, dragon and the raptor
+// whole (every vertex of theirs, every pose of the raptor's, inside the frame) at 16:9 and at
+// narrower and wider frames; a portrait one keeps the sides of the hall in view.
+TEST_F(TourGolden, TheOverviewSeesEveryModelWholeAtAnyAspect) {
+  ASSERT_TRUE(museum_);
+  SceneData data;
+  std::string error;
+  ASSERT_TRUE(loadGltfScene(std::filesystem::path(EDELWEISS_ASSET_DIR) / "museum.gltf", {}, data, error)) << error;
+  for (const auto [w, h] : {std::pair{1280, 720}, {960, 720}, {720, 720}, {405, 720}, {1680, 720}}) {
+    SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h));
+    const glm::mat4 viewProj = makeFrameInputs(*museum_, museum_->camera, w, h).viewProj;
+    size_t models = 0, outside = 0;
+    float reach = 0.0f;  // the largest |NDC x| or |NDC y| of any vertex
+    for (const InstanceData& inst : data.instances) {
+      const MeshGroupData& group = data.meshes[static_cast<size_t>(inst.mesh)];
+      if (group.roomShell) continue;
+      ++models;
+      for (const PrimitiveData& prim : group.primitives) {
+        std::vector<glm::vec3> points;
+        for (const Vertex& v : prim.mesh.vertices) points.push_back(v.position);
+        for (const Keyframe& k : prim.keyframes)
+          for (const KeyVertex& v : k.vertices) points.push_back(v.position);
+        for (const glm::vec3& p : points) {
+          const glm::vec4 c = viewProj * inst.world * glm::vec4(p, 1.0f);
+          const float r = c.w > 0.0f ? std::max(std::abs(c.x), std::abs(c.y)) / c.w : 1e9f;
+          reach = std::max(reach, r);
+          outside += r > 1.0f;
+        }
+      }
+    }
+    EXPECT_EQ(models, 13u);  // the raptor, 4 statues, 6 pedestals, 2 dragons
+    EXPECT_EQ(outside, 0u) << "reach " << reach;
+  }
+}
+
 // One render of a stop's showcase moment with `effect` set to `on` on top of the stop's switches.
 struct Shot {
   std::vector<float> albedo, normal, specular, depth, hdr;  // RGBA, rows bottom-up

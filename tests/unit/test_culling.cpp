@@ -5,6 +5,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "culling.hpp"
+#include "scene.hpp"
 
 namespace ew {
 namespace {
@@ -37,6 +38,29 @@ TEST(Culling, SpheresInsideOutsideAndTouching) {
   EXPECT_FALSE(intersects(f, {{edge - d - 0.01f, 0, 0}, r}));
   // Near a corner, outside the frustum but inside every plane's half-space: kept (conservative).
   EXPECT_TRUE(intersects(f, {{edge - 0.35f, -edge + 0.35f, 0}, 0.45f}));
+}
+
+// A camera's field in frames of any shape: vertical fovY from minAspect up, and below it the
+// horizontal field minAspect gives, up to 170 degrees (the projection's own tangents).
+TEST(Camera, ANarrowFrameKeepsTheHorizontalField) {
+  Camera c;
+  c.fovY = glm::radians(60.0f);
+  const float t = std::tan(glm::radians(30.0f));
+  for (const float aspect : {1.0f, 1.5f, 16.0f / 9.0f, 3.0f}) {  // wide: the vertical field holds
+    const glm::mat4 p = c.proj(aspect);
+    EXPECT_NEAR(1.0f / p[1][1], t, 1e-6f) << aspect;
+    EXPECT_NEAR(1.0f / p[0][0], aspect * t, 1e-5f) << aspect;
+  }
+  for (const float aspect : {0.9f, 0.5f, 0.25f}) {  // narrow: the horizontal one does
+    EXPECT_NEAR(1.0f / c.proj(aspect)[0][0], t, 1e-5f) << aspect;
+    EXPECT_GT(c.fovYAt(aspect), c.fovY) << aspect;
+  }
+  c.minAspect = 16.0f / 9.0f;
+  EXPECT_NEAR(1.0f / c.proj(1.0f)[0][0], 16.0f / 9.0f * t, 1e-5f);
+  EXPECT_NEAR(c.fovYAt(1.0f), 2.0f * std::atan(16.0f / 9.0f * t), 1e-6f);
+  EXPECT_FLOAT_EQ(c.fovYAt(1e-3f), glm::radians(170.0f));
+  c.minAspect = 0.0f;
+  EXPECT_FLOAT_EQ(c.fovYAt(0.25f), c.fovY);
 }
 
 }  // namespace
