@@ -66,9 +66,13 @@ bool MappedFile::open(const std::filesystem::path& path, std::string& error) {
     return false;
   }
   struct stat st {};
-  const bool stated = fstat(fd, &st) == 0;
-  if (!stated || !S_ISREG(st.st_mode)) {
-    error = path.string() + (stated && S_ISDIR(st.st_mode) ? ": is a directory, not a file" : ": not a regular file");
+  if (fstat(fd, &st) != 0) {
+    error = path.string() + ": " + std::strerror(errno);
+    ::close(fd);
+    return false;
+  }
+  if (!S_ISREG(st.st_mode)) {
+    error = path.string() + (S_ISDIR(st.st_mode) ? ": is a directory, not a file" : ": not a regular file");
     ::close(fd);
     return false;
   }

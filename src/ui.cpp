@@ -64,25 +64,48 @@ void Ui::layout(const UiInfo& info, int width, int height, float dt) {
                                  ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
                                  ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoMove;
   const bool stats = info.details || !info.lines.empty() || !info.inspect.empty() || info.panel;
+  // The box scaled as a whole (font, paddings, spacings) to fit a small frame, below the font's
+  // floor above if need be: the tour's counts at 160x90 ran off its right edge, the window's
+  // times off its bottom. Measured before the window exists, at the unscaled font; the window's
+  // panel is left out (its widgets size themselves, and the window it appears in can grow).
+  const ImGuiStyle& style = ImGui::GetStyle();
+  const std::string heading = "Edelweiss - " + info.title, where = info.renderer + ", " + info.platform,
+                    size = std::to_string(width) + " x " + std::to_string(height);
+  const bool table = info.details && info.profiler && !info.profiler->passes().empty();
+  float wide = 0.0f, tall = 0.0f;
+  const auto measure = [&](const std::string& text, float fixedWide, float fixedHigh) {
+    wide = std::max(wide, ImGui::CalcTextSize(text.c_str()).x + fixedWide);
+    tall += ImGui::GetFontSize() + style.ItemSpacing.y + fixedHigh;
+  };
+  if (info.details)
+    for (const std::string* t : {&heading, &where, &size}) measure(*t, 0.0f, 0.0f);
+  if (table) {  // a row: the name and "%8.2f ms" in two cells, each padded on both sides
+    const float cells = 4.0f * style.CellPadding.x + style.ItemSpacing.x;
+    for (const auto& pass : info.profiler->passes()) measure(pass + "12345.78 ms", cells, 2.0f * style.CellPadding.y);
+    measure("frame12345.78 ms", cells, 2.0f * style.CellPadding.y);
+    measure(std::string("(") + info.profiler->modeName() + ")", 0.0f, 0.0f);
+  }
+  for (const std::string& line : info.lines) measure(line, 0.0f, 0.0f);
+  for (const std::string& line : info.inspect) measure(line, 0.0f, 0.0f);
+  if (!info.inspect.empty() || info.panel) tall += style.ItemSpacing.y;  // the separator
+  wide += 2.0f * style.WindowPadding.x;
+  tall += 2.0f * style.WindowPadding.y;
+  const float fit = std::clamp(std::min((io.DisplaySize.x - 20.0f) / wide, (io.DisplaySize.y - 20.0f) / tall), 0.01f, 1.0f);
   if (stats) {
     ImGui::SetNextWindowPos(ImVec2(10, 10));
     ImGui::SetNextWindowBgAlpha(0.55f);
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(style.WindowPadding.x * fit, style.WindowPadding.y * fit));
+    ImGui::PushStyleVar(ImGuiStyleVar_ItemSpacing, ImVec2(style.ItemSpacing.x * fit, style.ItemSpacing.y * fit));
+    ImGui::PushStyleVar(ImGuiStyleVar_CellPadding, ImVec2(style.CellPadding.x * fit, style.CellPadding.y * fit));
   }
   if (stats && ImGui::Begin("Stats", nullptr, fixed)) {
-    // The lines shrunk to fit a small frame, below the font's floor above if need be (the tour's
-    // counts at 160x90 ran off its right edge).
-    ImGui::SetWindowFontScale(1.0f);  // measured unscaled: the scale persists from the last frame
-    float widest = 0.0f;
-    for (const std::string& line : info.lines) widest = std::max(widest, ImGui::CalcTextSize(line.c_str()).x);
-    const float room = io.DisplaySize.x - 20.0f - 2.0f * ImGui::GetStyle().WindowPadding.x;
-    if (widest > room && room > 0.0f) ImGui::SetWindowFontScale(room / widest);
+    ImGui::SetWindowFontScale(fit);
     if (info.details) {
-      ImGui::Text("Edelweiss - %s", info.title.c_str());
-      ImGui::TextDisabled("%s, %s", info.renderer.c_str(), info.platform.c_str());
-      ImGui::TextDisabled("%d x %d", width, height);
+      ImGui::TextUnformatted(heading.c_str());
+      ImGui::TextDisabled("%s", where.c_str());
+      ImGui::TextDisabled("%s", size.c_str());
     }
-    if (info.details && info.profiler && !info.profiler->passes().empty() &&
-        ImGui::BeginTable("passes", 2, ImGuiTableFlags_SizingFixedFit)) {
+    if (table && ImGui::BeginTable("passes", 2, ImGuiTableFlags_SizingFixedFit)) {
       double total = 0;
       const auto row = [](const char* name, double ms) {
         ImGui::TableNextRow();
@@ -105,7 +128,10 @@ void Ui::layout(const UiInfo& info, int width, int height, float dt) {
     if (info.panel) info.panel();
     for (const std::string& line : info.inspect) ImGui::TextUnformatted(line.c_str());
   }
-  if (stats) ImGui::End();  // whatever Begin returned
+  if (stats) {
+    ImGui::End();  // whatever Begin returned
+    ImGui::PopStyleVar(3);
+  }
 
   // Labels with a one-pixel shadow, so they read on any colour.
   ImDrawList* fg = ImGui::GetForegroundDrawList();
