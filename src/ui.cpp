@@ -63,7 +63,7 @@ void Ui::layout(const UiInfo& info, int width, int height, float dt) {
   const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
                                  ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
                                  ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoMove;
-  const bool stats = info.details || !info.lines.empty() || !info.inspect.empty() || info.panel;
+  const bool wanted = info.details || !info.lines.empty() || !info.inspect.empty() || info.panel;
   // The box scaled as a whole (font, paddings, spacings) to fit a small frame, below the font's
   // floor above if need be: the tour's counts at 160x90 ran off its right edge, the window's
   // times off its bottom. Measured before the window exists, at the unscaled font; the window's
@@ -90,13 +90,16 @@ void Ui::layout(const UiInfo& info, int width, int height, float dt) {
   if (!info.inspect.empty() || info.panel) tall += style.ItemSpacing.y;  // the separator
   wide += 2.0f * style.WindowPadding.x;
   tall += 2.0f * style.WindowPadding.y;
-  const float fit = std::clamp(std::min((io.DisplaySize.x - 20.0f) / wide, (io.DisplaySize.y - 20.0f) / tall), 0.01f, 1.0f);
+  const float fit = std::min(1.0f, std::min((io.DisplaySize.x - 20.0f) / wide, (io.DisplaySize.y - 20.0f) / tall));
+  const bool stats = wanted && fit >= 0.01f;  // a frame with no room inside the 10-pixel margin gets no box
   if (stats) {
     ImGui::SetNextWindowPos(ImVec2(10, 10));
     ImGui::SetNextWindowBgAlpha(0.55f);
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(style.WindowPadding.x * fit, style.WindowPadding.y * fit));
     ImGui::PushStyleVar(ImGuiStyleVar_ItemSpacing, ImVec2(style.ItemSpacing.x * fit, style.ItemSpacing.y * fit));
     ImGui::PushStyleVar(ImGuiStyleVar_CellPadding, ImVec2(style.CellPadding.x * fit, style.CellPadding.y * fit));
+    // and ImGui's least window size (32x32) too: at 64x36 it ran the box to the bottom row
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowMinSize, ImVec2(style.WindowMinSize.x * fit, style.WindowMinSize.y * fit));
   }
   if (stats && ImGui::Begin("Stats", nullptr, fixed)) {
     ImGui::SetWindowFontScale(fit);
@@ -130,7 +133,7 @@ void Ui::layout(const UiInfo& info, int width, int height, float dt) {
   }
   if (stats) {
     ImGui::End();  // whatever Begin returned
-    ImGui::PopStyleVar(3);
+    ImGui::PopStyleVar(4);
   }
 
   // Labels with a one-pixel shadow, so they read on any colour.

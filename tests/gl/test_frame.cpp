@@ -389,36 +389,39 @@ TEST_F(Frame, OverlayDrawsOverTheFrameAndEveryPassIsTimed) {
 
 // The tour's counts at 160x90 ran off the frame's right edge: the box's lines shrink to fit it.
 // The headless tour's box (only the lines) and the window's (title, renderer, the pass table and
-// the inspector's lines as well), each inside a 160x90 frame: the last 4 columns and rows untouched.
+// the inspector's lines as well), each inside a 160x90 and a 64x36 frame (there ImGui's 32-pixel
+// least window size ran the box to the bottom row): the last 4 columns and rows untouched. A 16x16
+// frame has no room inside the box's 10-pixel margin: there it is left out, not run off the edge.
 TEST_F(Frame, TheOverlaysLinesFitASmallFrame) {
-  constexpr int w = 160, h = 90;
-  renderer.render(scene, scene.camera, w, h, nullptr);  // the profiler's passes, for the window's box
-  const Image8 plain = readbackLDR(renderer.graph, renderer.render(scene, scene.camera, w, h, nullptr));
-  for (const bool window : {false, true}) {
-    SCOPED_TRACE(window ? "the window's box" : "the headless tour's box");
-    Ui ui(nullptr);
-    UiInfo info{"museum", "", 0.0f, "llvmpipe (LLVM 15.0.6, 256 bits)", "EGL surfaceless (EGL 1.5)", nullptr};
-    info.details = window;
-    info.lines = {"16 drawn, 0 culled, 7 draw calls", "textures 46.7 MiB (as RGBA8 272.0 MiB)"};
-    if (window) {
-      info.profiler = &renderer.graph.profiler();
-      info.lines.push_back("+normal-map +specular-map +parallax +pom +aniso +culling +animation +bloom +shadows");
-      info.inspect = {"view: GBuffer.Normal (V: next, B: back)", "probe 80, 45: albedo 0.5 0.5 0.5"};
-    }
-    for (int frame = 0; frame < 2; ++frame) {  // the second: a window's size follows its content a frame late
-      const Image8 shown = readbackLDR(renderer.graph, renderer.render(scene, scene.camera, w, h, [&] { return ui.build(info, w, h, 0.016f); }));
-      size_t box = 0, rightEdge = 0, bottomEdge = 0;
-      for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-          const size_t i = (static_cast<size_t>(y) * w + x) * 4;
-          const bool changed = std::memcmp(&plain.rgba[i], &shown.rgba[i], 3) != 0;
-          box += changed;
-          if (x >= w - 4) rightEdge += changed;
-          if (y >= h - 4) bottomEdge += changed;  // rows top-down
-        }
-      EXPECT_GT(box, 500u) << "frame " << frame << ": the box should be drawn";
-      EXPECT_EQ(rightEdge, 0u) << "frame " << frame << ": the box should end inside the frame";
-      EXPECT_EQ(bottomEdge, 0u) << "frame " << frame << ": the box should end above the bottom";
+  for (const auto [w, h] : {std::pair{160, 90}, {64, 36}, {16, 16}}) {
+    renderer.render(scene, scene.camera, w, h, nullptr);  // the profiler's passes, for the window's box
+    const Image8 plain = readbackLDR(renderer.graph, renderer.render(scene, scene.camera, w, h, nullptr));
+    for (const bool window : {false, true}) {
+      SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h) + (window ? ", the window's box" : ", the headless tour's box"));
+      Ui ui(nullptr);
+      UiInfo info{"museum", "", 0.0f, "llvmpipe (LLVM 15.0.6, 256 bits)", "EGL surfaceless (EGL 1.5)", nullptr};
+      info.details = window;
+      info.lines = {"16 drawn, 0 culled, 7 draw calls", "textures 46.7 MiB (as RGBA8 272.0 MiB)"};
+      if (window) {
+        info.profiler = &renderer.graph.profiler();
+        info.lines.push_back("+normal-map +specular-map +parallax +pom +aniso +culling +animation +bloom +shadows");
+        info.inspect = {"view: GBuffer.Normal (V: next, B: back)", "probe 80, 45: albedo 0.5 0.5 0.5"};
+      }
+      for (int frame = 0; frame < 2; ++frame) {  // the second: a window's size follows its content a frame late
+        const Image8 shown = readbackLDR(renderer.graph, renderer.render(scene, scene.camera, w, h, [&] { return ui.build(info, w, h, 0.016f); }));
+        size_t box = 0, rightEdge = 0, bottomEdge = 0;
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x) {
+            const size_t i = (static_cast<size_t>(y) * w + x) * 4;
+            const bool changed = std::memcmp(&plain.rgba[i], &shown.rgba[i], 3) != 0;
+            box += changed;
+            if (x >= w - 4) rightEdge += changed;
+            if (y >= h - 4) bottomEdge += changed;  // rows top-down
+          }
+        if (w > 20) EXPECT_GT(box, static_cast<size_t>(w * h) / 30) << "frame " << frame << ": the box should be drawn";
+        EXPECT_EQ(rightEdge, 0u) << "frame " << frame << ": the box should end inside the frame";
+        EXPECT_EQ(bottomEdge, 0u) << "frame " << frame << ": the box should end above the bottom";
+      }
     }
   }
 }
