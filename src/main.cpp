@@ -147,14 +147,6 @@ std::vector<size_t> chosenStops(const ew::Tour& tour, const std::string& stop) {
   return stops;
 }
 
-// The tour's camera at one moment.
-ew::Camera tourCamera(const ew::Scene& scene, const ew::TourPose& pose) {
-  ew::Camera c = scene.camera;
-  c.fovY = scene.tourFovY;
-  c.position = pose.eye;
-  c.target = pose.look;
-  return c;
-}
 
 // The headless tour's frames, as tour times at --fps: the whole loop, or the dwell of the one stop
 // --stop names; --frames keeps the first so many, --seconds those of its first so many seconds
@@ -286,7 +278,7 @@ int run(const std::string& command, const Options& o) {
     inspector.tour = {tour.stops[static_cast<size_t>(pose.stop)].name, pose.dwelling, t};
     info.labelAlpha = pose.labelAlpha;
     countsShown = windowed || pose.counts;
-    return frame(tourCamera(scene, pose), w, h, dt, t);
+    return frame(scene.tourCamera(pose.eye, pose.look), w, h, dt, t);
   };
 
   if (command == "frame") {

@@ -10,11 +10,19 @@ namespace ew {
 glm::mat4 Camera::view() const { return glm::lookAt(position, target, glm::vec3(0, 1, 0)); }
 float Camera::fovYAt(float aspect) const {
   if (!(aspect > 0.0f) || aspect >= minAspect) return fovY;
-  return std::min(2.0f * std::atan(std::tan(0.5f * fovY) * minAspect / aspect), glm::radians(170.0f));
+  return std::max(fovY, std::min(2.0f * std::atan(std::tan(0.5f * fovY) * minAspect / aspect), glm::radians(170.0f)));
 }
 glm::mat4 Camera::proj(float aspect) const { return glm::perspective(fovYAt(aspect), aspect, nearZ, farZ); }
 
 BoundingSphere worldBounds(const DrawItem& item) { return placeBounds(item.mesh->bounds(), item.mesh->box(), item.model); }
+
+Camera Scene::tourCamera(glm::vec3 eye, glm::vec3 look) const {
+  Camera c = camera;
+  c.fovY = tourFovY;
+  c.position = eye;
+  c.target = look;
+  return c;
+}
 
 std::vector<BoundingSphere> Scene::shadowCasters() const {
   std::vector<BoundingSphere> out;

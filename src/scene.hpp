@@ -48,8 +48,8 @@ struct Camera {
   float fovY = glm::radians(60.0f);  // vertical, in a frame at least minAspect wide
   // The narrowest frame (width / height) that fovY is meant for. A narrower one gets a taller
   // field, so that its horizontal one stays what fovY gives at minAspect: what a view holds at
-  // its sides stays in view in a square or portrait window (the overview's dragons). At most 170
-  // degrees. 0 keeps fovY at every aspect.
+  // its sides stays in view in a square or portrait window (the overview's dragons, and the
+  // tour's stops in a narrow window). Widened to at most 170 degrees. 0 keeps fovY at every aspect.
   float minAspect = 1.0f;
   float nearZ = 0.05f, farZ = 60.0f;
   float fovYAt(float aspect) const;
@@ -81,6 +81,8 @@ struct Scene {
   std::vector<std::string> warnings;  // from the loader, one line each
 
   std::vector<BoundingSphere> shadowCasters() const;
+  // The tour's camera at an eye and a target: the overview's, at tourFovY.
+  Camera tourCamera(glm::vec3 eye, glm::vec3 look) const;
   // Poses every animated mesh at `seconds` (SSE, or the scalar reference) and uploads it.
   void animate(double seconds, bool sse = true);
   size_t textureBytes() const;       // on the GPU, as the driver reports it

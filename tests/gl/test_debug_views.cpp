@@ -670,9 +670,7 @@ TEST_F(DebugViewsInspector, ThePanelsClicksChooseTheView) {
 FrameInputs drawTourFrame(Renderer& renderer, Scene& scene, const TourPath& path, double t, int w, int h) {
   const TourPose pose = path.at(t);
   renderer.effects = withSwitches(Effects{}, pose.switches);
-  Camera camera = scene.camera;
-  camera.position = pose.eye;
-  camera.target = pose.look;
+  const Camera camera = scene.tourCamera(pose.eye, pose.look);
   EXPECT_TRUE(renderer.render(scene, camera, w, h, nullptr, t).valid());
   return makeFrameInputs(scene, camera, w, h);
 }

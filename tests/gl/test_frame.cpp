@@ -16,6 +16,9 @@
 #include "scene_reference.hpp"
 #include "ui.hpp"
 
+#include <imgui.h>
+#include <cfloat>
+
 namespace ew {
 namespace {
 
@@ -389,11 +392,12 @@ TEST_F(Frame, OverlayDrawsOverTheFrameAndEveryPassIsTimed) {
 
 // The tour's counts at 160x90 ran off the frame's right edge: the box's lines shrink to fit it.
 // The headless tour's box (only the lines) and the window's (title, renderer, the pass table and
-// the inspector's lines as well), each inside a 160x90 and a 64x36 frame (there ImGui's 32-pixel
-// least window size ran the box to the bottom row): the last 4 columns and rows untouched. A 16x16
+// the inspector's lines as well), each inside a 160x90, a 400x90 (where the height limits the
+// fit, not the width) and a 64x36 frame (there ImGui's 32-pixel least window size ran the box to
+// the bottom row): the last 4 columns and rows untouched; at 1280x720 it keeps its full size. A 16x16
 // frame has no room inside the box's 10-pixel margin: there it is left out, not run off the edge.
 TEST_F(Frame, TheOverlaysLinesFitASmallFrame) {
-  for (const auto [w, h] : {std::pair{160, 90}, {64, 36}, {16, 16}}) {
+  for (const auto [w, h] : {std::pair{160, 90}, {400, 90}, {64, 36}, {16, 16}, {1280, 720}}) {
     renderer.render(scene, scene.camera, w, h, nullptr);  // the profiler's passes, for the window's box
     const Image8 plain = readbackLDR(renderer.graph, renderer.render(scene, scene.camera, w, h, nullptr));
     for (const bool window : {false, true}) {
@@ -410,6 +414,7 @@ TEST_F(Frame, TheOverlaysLinesFitASmallFrame) {
       for (int frame = 0; frame < 2; ++frame) {  // the second: a window's size follows its content a frame late
         const Image8 shown = readbackLDR(renderer.graph, renderer.render(scene, scene.camera, w, h, [&] { return ui.build(info, w, h, 0.016f); }));
         size_t box = 0, rightEdge = 0, bottomEdge = 0;
+        int right = 0;  // one past the box's rightmost column
         for (int y = 0; y < h; ++y)
           for (int x = 0; x < w; ++x) {
             const size_t i = (static_cast<size_t>(y) * w + x) * 4;
@@ -417,8 +422,16 @@ TEST_F(Frame, TheOverlaysLinesFitASmallFrame) {
             box += changed;
             if (x >= w - 4) rightEdge += changed;
             if (y >= h - 4) bottomEdge += changed;  // rows top-down
+            if (changed) right = std::max(right, x + 1);
           }
-        if (w > 20) EXPECT_GT(box, static_cast<size_t>(w * h) / 30) << "frame " << frame << ": the box should be drawn";
+        if (w == 1280) {  // room to spare: the box keeps its full size, as wide as its widest line unscaled
+          ImFont* font = ImGui::GetFont();
+          float widest = 0.0f;
+          for (const std::string& line : info.lines)
+            widest = std::max(widest, font->CalcTextSizeA(font->FontSize * ImGui::GetIO().FontGlobalScale, FLT_MAX, 0.0f, line.c_str()).x);
+          EXPECT_GE(right - 10, static_cast<int>(widest + 2.0f * ImGui::GetStyle().WindowPadding.x)) << "frame " << frame;
+        }
+        if (w > 20) EXPECT_GT(box, std::min<size_t>(static_cast<size_t>(w * h) / 30, 5000)) << "frame " << frame << ": the box should be drawn";
         EXPECT_EQ(rightEdge, 0u) << "frame " << frame << ": the box should end inside the frame";
         EXPECT_EQ(bottomEdge, 0u) << "frame " << frame << ": the box should end above the bottom";
       }

@@ -43,10 +43,7 @@ TEST_F(TourGolden, EveryStopMatchesItsGolden) {
     const double t = path.showcase(k);
     const TourPose pose = path.at(t);
     renderer.effects = withSwitches(Effects{}, pose.switches);
-    Camera camera = museum_->camera;
-    camera.fovY = museum_->tourFovY;  // as the tour (tourCamera)
-    camera.position = pose.eye;
-    camera.target = pose.look;
+    const Camera camera = museum_->tourCamera(pose.eye, pose.look);
     const TexId ldr = renderer.render(*museum_, camera, 320, 180, nullptr, t);
     ASSERT_TRUE(ldr.valid());
     test::expectMatchesGolden(readbackLDR(renderer.graph, ldr), "tour/" + tour_.stops[k].name);
@@ -105,10 +102,7 @@ protected:
     const TourPose pose = path.at(t);
     renderer_.effects = withSwitches(Effects{}, pose.switches);
     setEffect(renderer_.effects, effect, on);
-    Camera camera = museum_->camera;
-    camera.fovY = museum_->tourFovY;  // as the tour (tourCamera)
-    camera.position = pose.eye;
-    camera.target = pose.look;
+    const Camera camera = museum_->tourCamera(pose.eye, pose.look);
     const TexId ldr = renderer_.render(*museum_, camera, W, H, nullptr, t);
     RenderGraph& g = renderer_.graph;
     return {g.readRGBA(g.find("GBuffer.Albedo")), g.readRGBA(g.find("GBuffer.Normal")), g.readRGBA(g.find("GBuffer.Specular")),

@@ -59,6 +59,9 @@ TEST(Camera, ANarrowFrameKeepsTheHorizontalField) {
   EXPECT_NEAR(1.0f / c.proj(1.0f)[0][0], 16.0f / 9.0f * t, 1e-5f);
   EXPECT_NEAR(c.fovYAt(1.0f), 2.0f * std::atan(16.0f / 9.0f * t), 1e-6f);
   EXPECT_FLOAT_EQ(c.fovYAt(1e-3f), glm::radians(170.0f));
+  c.fovY = glm::radians(175.0f);  // past the cap already: narrow frames never narrow it
+  EXPECT_FLOAT_EQ(c.fovYAt(0.25f), c.fovY);
+  c.fovY = glm::radians(60.0f);
   c.minAspect = 0.0f;
   EXPECT_FLOAT_EQ(c.fovYAt(0.25f), c.fovY);
 }
