@@ -147,7 +147,6 @@ std::vector<size_t> chosenStops(const ew::Tour& tour, const std::string& stop) {
   return stops;
 }
 
-
 // The headless tour's frames, as tour times at --fps: the whole loop, or the dwell of the one stop
 // --stop names; --frames keeps the first so many, --seconds those of its first so many seconds
 // (meant for the window, it holds for a tour that went headless without a display too).
