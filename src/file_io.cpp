@@ -17,39 +17,48 @@ struct FileCloser {
   void operator()(std::FILE* f) const { std::fclose(f); }
 };
 using File = std::unique_ptr<std::FILE, FileCloser>;
+
+// The file opened for reading and its size, or -1 with `error` set. Anything but a regular file
+// is refused: a directory, and a FIFO, whose open would wait for a writer without O_NONBLOCK (a
+// DDS, glTF buffer or mesh named so hung the loaders); on a regular file the flag changes nothing.
+int openRegular(const std::filesystem::path& path, size_t& size, std::string& error) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) {
+    error = path.string() + ": " + std::strerror(errno);
+    return -1;
+  }
+  struct stat st {};
+  if (fstat(fd, &st) != 0) {
+    error = path.string() + ": " + std::strerror(errno);
+  } else if (S_ISDIR(st.st_mode)) {
+    error = path.string() + ": is a directory, not a file";
+  } else if (!S_ISREG(st.st_mode)) {
+    error = path.string() + ": not a regular file";
+  } else {
+    size = static_cast<size_t>(st.st_size);
+    return fd;
+  }
+  ::close(fd);
+  return -1;
+}
 }  // namespace
 
 bool readFile(const std::filesystem::path& path, std::vector<uint8_t>& bytes, std::string& error) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    error = path.string() + ": is a directory, not a file";
-    return false;
+  size_t size = 0;
+  const int fd = openRegular(path, size, error);
+  if (fd < 0) return false;
+  bytes.resize(size);
+  for (size_t at = 0; at < size;) {
+    const ssize_t n = ::read(fd, bytes.data() + at, size - at);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      error = path.string() + (n < 0 ? ": read failed (" + std::string(std::strerror(errno)) + ")" : ": cut short while read");
+      ::close(fd);
+      return false;
+    }
+    at += static_cast<size_t>(n);
   }
-  // A FIFO's open would wait for a writer (a DDS or glTF buffer named so hung the loader).
-  if (const auto st = std::filesystem::status(path, ec); !ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
-    error = path.string() + ": not a regular file";
-    return false;
-  }
-  File f(std::fopen(path.c_str(), "rb"));
-  if (!f) {
-    error = path.string() + ": " + std::strerror(errno);
-    return false;
-  }
-  if (std::fseek(f.get(), 0, SEEK_END) != 0) {
-    error = path.string() + ": cannot seek (" + std::strerror(errno) + ")";
-    return false;
-  }
-  const long size = std::ftell(f.get());
-  if (size < 0) {
-    error = path.string() + ": cannot tell its size";
-    return false;
-  }
-  std::rewind(f.get());
-  bytes.resize(static_cast<size_t>(size));
-  if (size > 0 && std::fread(bytes.data(), 1, bytes.size(), f.get()) != bytes.size()) {
-    error = path.string() + ": read failed";
-    return false;
-  }
+  ::close(fd);
   return true;
 }
 
@@ -58,25 +67,10 @@ MappedFile::~MappedFile() {
 }
 
 bool MappedFile::open(const std::filesystem::path& path, std::string& error) {
-  // O_NONBLOCK: a FIFO would otherwise block open() until a writer comes (it is refused below as
-  // not a regular file); on a regular file the flag changes nothing.
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-  if (fd < 0) {
-    error = path.string() + ": " + std::strerror(errno);
-    return false;
-  }
-  struct stat st {};
-  if (fstat(fd, &st) != 0) {
-    error = path.string() + ": " + std::strerror(errno);
-    ::close(fd);
-    return false;
-  }
-  if (!S_ISREG(st.st_mode)) {
-    error = path.string() + (S_ISDIR(st.st_mode) ? ": is a directory, not a file" : ": not a regular file");
-    ::close(fd);
-    return false;
-  }
-  void* p = st.st_size > 0 ? mmap(nullptr, static_cast<size_t>(st.st_size), PROT_READ, MAP_PRIVATE, fd, 0) : nullptr;
+  size_t size = 0;
+  const int fd = openRegular(path, size, error);
+  if (fd < 0) return false;
+  void* p = size > 0 ? mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0) : nullptr;
   const int mapErrno = errno;
   ::close(fd);  // the mapping keeps the file
   if (p == MAP_FAILED) {
@@ -84,7 +78,7 @@ bool MappedFile::open(const std::filesystem::path& path, std::string& error) {
     return false;
   }
   data_ = static_cast<const uint8_t*>(p);
-  size_ = static_cast<size_t>(st.st_size);
+  size_ = size;
   return true;
 }
 

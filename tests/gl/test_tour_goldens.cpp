@@ -67,13 +67,14 @@ TEST_F(TourGolden, TheOverviewSeesEveryModelWholeAtAnyAspect) {
       const MeshGroupData& group = data.meshes[static_cast<size_t>(inst.mesh)];
       if (group.roomShell) continue;
       ++models;
+      const glm::mat4 toClip = viewProj * inst.world;
       for (const PrimitiveData& prim : group.primitives) {
         std::vector<glm::vec3> points;
         for (const Vertex& v : prim.mesh.vertices) points.push_back(v.position);
         for (const Keyframe& k : prim.keyframes)
           for (const KeyVertex& v : k.vertices) points.push_back(v.position);
         for (const glm::vec3& p : points) {
-          const glm::vec4 c = viewProj * inst.world * glm::vec4(p, 1.0f);
+          const glm::vec4 c = toClip * glm::vec4(p, 1.0f);
           const float r = c.w > 0.0f ? std::max(std::abs(c.x), std::abs(c.y)) / c.w : 1e9f;
           reach = std::max(reach, r);
           outside += r > 1.0f;
