@@ -40,6 +40,47 @@ TEST(Culling, SpheresInsideOutsideAndTouching) {
   EXPECT_TRUE(intersects(f, {{edge - 0.35f, -edge + 0.35f, 0}, 0.45f}));
 }
 
+// Each plane against the frustum's face worked out from the camera itself, in double precision:
+// a camera off the axes and a 16:9 frame, so that left and right, bottom and top, x and y (and
+// near and far) all differ. Every face then culls a sphere just beyond it and keeps one just
+// reaching over it, at a point of the face inside all the other planes.
+TEST(Culling, EveryPlaneIsItsFaceOfTheFrustum) {
+  const glm::dvec3 eye(1.0, 2.0, 3.0), target(-2.0, 1.5, -4.0);
+  const double fovY = glm::radians(50.0), aspect = 16.0 / 9.0, zNear = 0.3, zFar = 40.0;
+  const glm::mat4 viewProj = glm::perspective(float(fovY), float(aspect), float(zNear), float(zFar)) *
+                             glm::lookAt(glm::vec3(eye), glm::vec3(target), glm::vec3(0, 1, 0));
+  const Frustum f = frustumFromMatrix(viewProj);
+  const glm::dvec3 fwd = glm::normalize(target - eye), right = glm::normalize(glm::cross(fwd, glm::dvec3(0, 1, 0))),
+                   up = glm::cross(right, fwd);
+  const double ty = std::tan(fovY / 2), tx = aspect * ty;
+  struct Face {
+    const char* name;
+    glm::dvec3 normal;  // inward, unit
+    glm::dvec3 point;   // on the face, inside every other plane
+  };
+  const double d = 5.0;  // the side faces are probed 5 in front of the eye
+  const Face faces[6] = {
+      {"left", glm::normalize(right + tx * fwd), eye + d * (fwd - tx * right)},
+      {"right", glm::normalize(-right + tx * fwd), eye + d * (fwd + tx * right)},
+      {"bottom", glm::normalize(up + ty * fwd), eye + d * (fwd - ty * up)},
+      {"top", glm::normalize(-up + ty * fwd), eye + d * (fwd + ty * up)},
+      {"near", fwd, eye + zNear * fwd},
+      {"far", -fwd, eye + zFar * fwd},
+  };
+  for (int i = 0; i < 6; ++i) {
+    const Face& face = faces[i];
+    const glm::dvec3 n(f.planes[i]);
+    EXPECT_NEAR(glm::distance(n, face.normal), 0.0, 1e-5) << face.name;
+    EXPECT_NEAR(glm::dot(n, face.point) + f.planes[i].w, 0.0, i == 5 ? 2e-3 : 1e-4) << face.name << " passes its point";
+    const double r = 0.25, margin = i == 5 ? 0.01 : 1e-3;
+    const auto sphere = [&](double outside) {
+      return BoundingSphere{glm::vec3(face.point - face.normal * outside), float(r)};
+    };
+    EXPECT_FALSE(intersects(f, sphere(r + margin))) << face.name << ": a sphere just beyond it is culled";
+    EXPECT_TRUE(intersects(f, sphere(r - margin))) << face.name << ": one just reaching over it is kept";
+  }
+}
+
 // A camera's field in frames of any shape: vertical fovY from minAspect up, and below it the
 // horizontal field minAspect gives, up to 170 degrees (the projection's own tangents).
 TEST(Camera, ANarrowFrameKeepsTheHorizontalField) {
