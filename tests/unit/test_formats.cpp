@@ -296,5 +296,44 @@ TEST(Dds, RejectsEveryTruncationAndBadHeaders) {
   EXPECT_EQ(ddsError(b), "t.dds: uncompressed DDS; this loader reads DXT1 and DXT5");
 }
 
+// The edges of what the header may say: 16384 is the largest side, not past it; a byte past the
+// last level is as wrong as one short of it; the mip count field counts only with its flag
+// (DDSD_MIPMAPCOUNT, 0x20000), and a count of 0 is one level.
+TEST(Dds, SizeLimitsTrailingBytesAndTheMipCountFlag) {
+  DdsImage out;
+  std::string error;
+  const DdsImage widest = sampleDds(BlockFormat::Dxt1, 16384, 4);
+  ASSERT_TRUE(decodeDds(encodeDds(widest), "t.dds", out, error)) << error;
+  EXPECT_EQ(out.width, 16384);
+  EXPECT_EQ(out.levels, 15);
+  auto b = encodeDds(sampleDds(BlockFormat::Dxt1, 16, 4));
+  const uint32_t tooWide = 16385;
+  std::memcpy(b.data() + 16, &tooWide, 4);
+  EXPECT_EQ(ddsError(b), "t.dds: size 16385x4 is outside 1..16384");
+
+  const auto good = encodeDds(sampleDds(BlockFormat::Dxt5, 16, 16));
+  b = good;  // 256 + 64 + 3 x 16 bytes: the 2x2 and 1x1 levels are a whole block each
+  b.push_back(0);
+  EXPECT_EQ(ddsError(b), "t.dds: 5 levels of 16x16 need 368 bytes of blocks, the file has 369");
+
+  DdsImage one = sampleDds(BlockFormat::Dxt5, 16, 16);
+  one.levels = 1;
+  one.data.resize(levelBytes(one.format, 16, 16));
+  b = encodeDds(one);
+  uint32_t flags = 0;
+  const uint32_t garbage = 5, zero = 0;
+  std::memcpy(&flags, b.data() + 8, 4);
+  flags &= ~0x20000u;
+  std::memcpy(b.data() + 8, &flags, 4);
+  std::memcpy(b.data() + 28, &garbage, 4);
+  ASSERT_TRUE(decodeDds(b, "t.dds", out, error)) << error;
+  EXPECT_EQ(out.levels, 1) << "without its flag the count field is not read";
+  b = encodeDds(one);
+  std::memcpy(b.data() + 28, &zero, 4);
+  ASSERT_TRUE(decodeDds(b, "t.dds", out, error)) << error;
+  EXPECT_EQ(out.levels, 1) << "a count of 0 is the top level alone";
+  EXPECT_EQ(out.data, one.data);
+}
+
 }  // namespace
 }  // namespace ew
