@@ -66,6 +66,37 @@ TEST_F(Textures, DdsLevelsGoUpCompressedAndDecodeAsTheCpuDoes) {
   }
 }
 
+// A wide DDS: its height reaches 1 four levels before its width does, and those last levels
+// (4x1, 2x1, 1x1) are still one block each. Every level must go up whole (any bytes are valid
+// DXT1 blocks), with no GL error.
+TEST_F(Textures, ANonSquareDdsKeepsEveryLevel) {
+  DdsImage d{BlockFormat::Dxt1, false, 64, 4, fullMipCount(64, 4), {}};
+  ASSERT_EQ(d.levels, 7);  // 64x4, 32x2, 16x1, 8x1, 4x1, 2x1, 1x1
+  d.data.resize(levelOffset(d, d.levels));
+  ASSERT_EQ(d.data.size(), size_t(8) * (16 + 8 + 4 + 2 + 1 + 1 + 1));
+  for (size_t i = 0; i < d.data.size(); ++i) d.data[i] = static_cast<uint8_t>(i * 131 + 7);
+  ImageData img;
+  img.name = "wide.dds";
+  img.dds = d;
+  while (glGetError() != GL_NO_ERROR) {}
+  const GpuTexture t(img, "Test.WideDds");
+  EXPECT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
+  ASSERT_EQ(t.levels(), 7);
+  for (int l = 0; l < t.levels(); ++l) {
+    GLint w = 0, h = 0;
+    glGetTextureLevelParameteriv(t.id(), l, GL_TEXTURE_WIDTH, &w);
+    glGetTextureLevelParameteriv(t.id(), l, GL_TEXTURE_HEIGHT, &h);
+    EXPECT_EQ(w, std::max(1, 64 >> l)) << "level " << l;
+    EXPECT_EQ(h, std::max(1, 4 >> l)) << "level " << l;
+    const size_t n = levelBytes(d.format, w, h);
+    std::vector<uint8_t> stored(n);
+    glGetCompressedTextureImage(t.id(), l, static_cast<GLsizei>(n), stored.data());
+    EXPECT_TRUE(std::equal(stored.begin(), stored.end(), d.data.begin() + static_cast<std::ptrdiff_t>(levelOffset(d, l))))
+        << "level " << l << " should hold the file's blocks unchanged";
+  }
+  EXPECT_EQ(t.gpuBytes(), d.data.size());
+}
+
 TEST_F(Textures, Rgba8GetsAFullMipChain) {
   ImageData img;
   img.name = "test.png";
