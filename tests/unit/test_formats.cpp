@@ -168,6 +168,40 @@ TEST(MeshFormat, RejectsCraftedContent) {
   EXPECT_EQ(meshError(b), "m.ewmesh: 4 indices is not a whole number of triangles");
 }
 
+// The edges of the content checks: a repeated keyframe time (a span of no length, which the
+// animation refuses), a normal 1% too long (past the 1e-3 the loader allows), a negative
+// bounding radius (it would cull the mesh from every view), and the last vertex of the last
+// keyframe (every vertex is checked, not all but one).
+TEST(MeshFormat, RejectsContentJustPastEachLimit) {
+  const auto good = encodeMesh(sampleMesh(2));
+  const size_t keys = 40 + 24 * 48 + 36 * 4, key1 = keys + 4 + 24 * 36;
+  auto b = good;
+  const float same = 0.0f;  // keyframe 0's time
+  std::memcpy(b.data() + key1, &same, 4);
+  reseal(b);
+  EXPECT_EQ(meshError(b), "m.ewmesh: keyframe 1 time is not after the one before");
+
+  b = good;  // vertex 4's normal 1.01 long
+  float normal[3];
+  std::memcpy(normal, b.data() + 40 + 48 * 4 + 12, 12);
+  for (float& n : normal) n *= 1.01f;
+  std::memcpy(b.data() + 40 + 48 * 4 + 12, normal, 12);
+  reseal(b);
+  EXPECT_EQ(meshError(b), "m.ewmesh: vertex 4: normal has length 1.010000, not 1");
+
+  b = good;
+  const float negative = -0.5f;
+  std::memcpy(b.data() + 36, &negative, 4);
+  reseal(b);
+  EXPECT_EQ(meshError(b), "m.ewmesh: bad bounding sphere");
+
+  b = good;  // keyframe 1, vertex 23 (the last): its normal zero
+  const float zeros[3] = {0, 0, 0};
+  std::memcpy(b.data() + key1 + 4 + 23 * 36 + 12, zeros, 12);
+  reseal(b);
+  EXPECT_EQ(meshError(b), "m.ewmesh: keyframe 1 vertex 23: normal has length 0.000000, not 1");
+}
+
 TEST(MeshFormat, FilesRoundTripAndMissingOnesAreNamed) {
   const auto dir = std::filesystem::temp_directory_path() / ("ew-mesh-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
