@@ -1,10 +1,14 @@
 // Frustum planes from a view-projection matrix, and the sphere test: spheres wholly outside a
 // plane are culled, everything else is kept (conservative at the corners, never the other way).
+// And the per-instance attributes the culled draw list hands the shaders (draw_list.hpp).
 #include <gtest/gtest.h>
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <random>
+
 #include "culling.hpp"
+#include "draw_list.hpp"
 #include "scene.hpp"
 
 namespace ew {
@@ -78,6 +82,41 @@ TEST(Culling, EveryPlaneIsItsFaceOfTheFrustum) {
     };
     EXPECT_FALSE(intersects(f, sphere(r + margin))) << face.name << ": a sphere just beyond it is culled";
     EXPECT_TRUE(intersects(f, sphere(r - margin))) << face.name << ": one just reaching over it is kept";
+  }
+}
+
+// The normal matrix against an identity that needs no inverse: for any a and b, the inverse
+// transpose takes a x b to (M a x M b) / det M, the normal of the surface M makes of the one a and
+// b span. Checked in double for a rotated, stretched, sheared matrix (where the inverse alone,
+// untransposed, turns normals the wrong way), and w as the sign of the determinant: -1 for a
+// mirror, +1 for a half turn that looks like two mirrors.
+TEST(Instances, NormalColumnsAreTheInverseTransposeAndWTheMirror) {
+  glm::mat4 shear(1.0f);
+  shear[1][0] = 0.7f;  // x += 0.7 y
+  const glm::mat4 rotate = glm::rotate(glm::mat4(1.0f), 0.6f, glm::normalize(glm::vec3(1, 2, 3)));
+  const glm::mat4 stretch = glm::scale(glm::mat4(1.0f), glm::vec3(0.5f, 2.0f, 3.0f));
+  const glm::mat4 place = glm::translate(glm::mat4(1.0f), glm::vec3(4, -1, 2));
+  const struct {
+    glm::mat4 model;
+    float mirror;
+  } cases[] = {{place * rotate * stretch * shear, 1.0f},
+               {place * rotate * glm::scale(glm::mat4(1.0f), glm::vec3(-1.0f, 1.0f, 1.0f)), -1.0f},
+               {rotate * glm::scale(glm::mat4(1.0f), glm::vec3(-1.0f, -1.0f, 1.0f)) * stretch, 1.0f}};
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (const auto& c : cases) {
+    const InstanceTransform t = instanceTransform(c.model);
+    EXPECT_EQ(t.model, c.model);
+    EXPECT_EQ(t.normal[0].w, c.mirror);
+    EXPECT_EQ(t.normal[1].w, 0.0f);
+    EXPECT_EQ(t.normal[2].w, 0.0f);
+    const glm::dmat3 m(c.model), n(glm::dvec3(t.normal[0]), glm::dvec3(t.normal[1]), glm::dvec3(t.normal[2]));
+    const double det = glm::dot(m[0], glm::cross(m[1], m[2]));
+    for (int i = 0; i < 20; ++i) {
+      const glm::dvec3 a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng));
+      const glm::dvec3 want = glm::cross(m * a, m * b) / det;
+      EXPECT_NEAR(glm::distance(n * glm::cross(a, b), want), 0.0, 1e-5 * glm::length(want)) << "case mirror " << c.mirror;
+    }
   }
 }
 
