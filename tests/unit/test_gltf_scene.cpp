@@ -341,6 +341,47 @@ TEST_F(Gltf, GivenTangentsStridesAndQuantisedAttributesAreReadAsStored) {
   EXPECT_EQ(m.indices, kQuadIndices);
 }
 
+// KHR_mesh_quantization's component types for an attribute, normalised or not, against the
+// spec's mappings worked out in double: unsigned c / (2^n - 1), signed max(c / (2^(n-1) - 1), -1),
+// and un-normalised integers by value. 8-bit elements padded to a 4-byte stride, as the spec asks.
+TEST_F(Gltf, EveryComponentTypeMapsAsTheSpecSays) {
+  struct Case {
+    int type;
+    bool normalized;
+    std::vector<int> values;  // 4 uv pairs
+    double scale;             // what a normalised value is divided by
+  };
+  const Case cases[] = {
+      {kU8, true, {0, 51, 128, 255, 254, 1, 200, 77}, 255.0},       {kI8, true, {-128, -127, 0, 64, 127, 1, -1, 100}, 127.0},
+      {kU16, true, {0, 65535, 32768, 13107, 1, 65534, 40000, 7}, 65535.0},
+      {kI16, true, {-32768, -32767, 16384, 32767, 1, -1, 0, 1000}, 32767.0},
+      {kU8, false, {0, 3, 7, 255, 1, 2, 100, 9}, 1.0},               {kI8, false, {-128, 5, 0, 127, -1, 2, 3, 4}, 1.0},
+      {kU16, false, {0, 65535, 300, 2, 1, 5, 6, 7}, 1.0},             {kI16, false, {-32768, 32767, -300, 2, 1, 0, 9, 8}, 1.0}};
+  for (const Case& c : cases) {
+    const size_t bytes = c.type == kU8 || c.type == kI8 ? 1 : 2;
+    std::vector<uint8_t> raw(4 * 4, 0);  // 4 elements, 4 bytes apart
+    for (size_t e = 0; e < 4; ++e)
+      for (size_t k = 0; k < 2; ++k) {
+        const int v = c.values[e * 2 + k];
+        const uint16_t bits = static_cast<uint16_t>(v);
+        std::memcpy(&raw[e * 4 + k * bytes], &bits, bytes);  // little-endian: the low byte first
+      }
+    Doc d;
+    json p = quadPrimitive(d);
+    p["attributes"]["TEXCOORD_0"] = d.accessor(d.view(raw.data(), raw.size(), 4), 0, 4, c.type, "VEC2", c.normalized);
+    d.place(p);
+    const SceneData s = load(d.write(dir));
+    const MeshData& m = s.meshes.at(0).primitives.at(0).mesh;
+    ASSERT_EQ(m.vertices.size(), 4u);
+    for (size_t e = 0; e < 4; ++e)
+      for (int k = 0; k < 2; ++k) {
+        const double v = c.values[e * 2 + static_cast<size_t>(k)];
+        const double want = c.normalized ? std::max(v / c.scale, -1.0) : v;
+        EXPECT_FLOAT_EQ(m.vertices[e].uv[k], static_cast<float>(want)) << "type " << c.type << (c.normalized ? " normalised" : "") << ", value " << v;
+      }
+  }
+}
+
 TEST_F(Gltf, SparseAccessorsOverrideTheirBase) {
   Doc d;
   const int pos = d.positions(kQuad);
