@@ -168,6 +168,40 @@ TEST(MeshFormat, RejectsCraftedContent) {
   EXPECT_EQ(meshError(b), "m.ewmesh: 4 indices is not a whole number of triangles");
 }
 
+// The edges of the content checks: a repeated keyframe time (a span of no length, which the
+// animation refuses), a normal 1% too long (past the 1e-3 the loader allows), a negative
+// bounding radius (it would cull the mesh from every view), and the last vertex of the last
+// keyframe (every vertex is checked, not all but one).
+TEST(MeshFormat, RejectsContentJustPastEachLimit) {
+  const auto good = encodeMesh(sampleMesh(2));
+  const size_t keys = 40 + 24 * 48 + 36 * 4, key1 = keys + 4 + 24 * 36;
+  auto b = good;
+  const float same = 0.0f;  // keyframe 0's time
+  std::memcpy(b.data() + key1, &same, 4);
+  reseal(b);
+  EXPECT_EQ(meshError(b), "m.ewmesh: keyframe 1 time is not after the one before");
+
+  b = good;  // vertex 4's normal 1.01 long
+  float normal[3];
+  std::memcpy(normal, b.data() + 40 + 48 * 4 + 12, 12);
+  for (float& n : normal) n *= 1.01f;
+  std::memcpy(b.data() + 40 + 48 * 4 + 12, normal, 12);
+  reseal(b);
+  EXPECT_EQ(meshError(b), "m.ewmesh: vertex 4: normal has length 1.010000, not 1");
+
+  b = good;
+  const float negative = -0.5f;
+  std::memcpy(b.data() + 36, &negative, 4);
+  reseal(b);
+  EXPECT_EQ(meshError(b), "m.ewmesh: bad bounding sphere");
+
+  b = good;  // keyframe 1, vertex 23 (the last): its normal zero
+  const float zeros[3] = {0, 0, 0};
+  std::memcpy(b.data() + key1 + 4 + 23 * 36 + 12, zeros, 12);
+  reseal(b);
+  EXPECT_EQ(meshError(b), "m.ewmesh: keyframe 1 vertex 23: normal has length 0.000000, not 1");
+}
+
 TEST(MeshFormat, FilesRoundTripAndMissingOnesAreNamed) {
   const auto dir = std::filesystem::temp_directory_path() / ("ew-mesh-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
@@ -294,6 +328,45 @@ TEST(Dds, RejectsEveryTruncationAndBadHeaders) {
   b = good;
   std::memcpy(b.data() + 80, &zero, 4);
   EXPECT_EQ(ddsError(b), "t.dds: uncompressed DDS; this loader reads DXT1 and DXT5");
+}
+
+// The edges of what the header may say: 16384 is the largest side, not past it; a byte past the
+// last level is as wrong as one short of it; the mip count field counts only with its flag
+// (DDSD_MIPMAPCOUNT, 0x20000), and a count of 0 is one level.
+TEST(Dds, SizeLimitsTrailingBytesAndTheMipCountFlag) {
+  DdsImage out;
+  std::string error;
+  const DdsImage widest = sampleDds(BlockFormat::Dxt1, 16384, 4);
+  ASSERT_TRUE(decodeDds(encodeDds(widest), "t.dds", out, error)) << error;
+  EXPECT_EQ(out.width, 16384);
+  EXPECT_EQ(out.levels, 15);
+  auto b = encodeDds(sampleDds(BlockFormat::Dxt1, 16, 4));
+  const uint32_t tooWide = 16385;
+  std::memcpy(b.data() + 16, &tooWide, 4);
+  EXPECT_EQ(ddsError(b), "t.dds: size 16385x4 is outside 1..16384");
+
+  const auto good = encodeDds(sampleDds(BlockFormat::Dxt5, 16, 16));
+  b = good;  // 256 + 64 + 3 x 16 bytes: the 2x2 and 1x1 levels are a whole block each
+  b.push_back(0);
+  EXPECT_EQ(ddsError(b), "t.dds: 5 levels of 16x16 need 368 bytes of blocks, the file has 369");
+
+  DdsImage one = sampleDds(BlockFormat::Dxt5, 16, 16);
+  one.levels = 1;
+  one.data.resize(levelBytes(one.format, 16, 16));
+  b = encodeDds(one);
+  uint32_t flags = 0;
+  const uint32_t garbage = 5, zero = 0;
+  std::memcpy(&flags, b.data() + 8, 4);
+  flags &= ~0x20000u;
+  std::memcpy(b.data() + 8, &flags, 4);
+  std::memcpy(b.data() + 28, &garbage, 4);
+  ASSERT_TRUE(decodeDds(b, "t.dds", out, error)) << error;
+  EXPECT_EQ(out.levels, 1) << "without its flag the count field is not read";
+  b = encodeDds(one);
+  std::memcpy(b.data() + 28, &zero, 4);
+  ASSERT_TRUE(decodeDds(b, "t.dds", out, error)) << error;
+  EXPECT_EQ(out.levels, 1) << "a count of 0 is the top level alone";
+  EXPECT_EQ(out.data, one.data);
 }
 
 }  // namespace
