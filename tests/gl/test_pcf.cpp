@@ -81,5 +81,26 @@ TEST_F(Pcf, RandomMapGivesExactlyKNinths) {
   }
 }
 
+// A stored depth equal to the reference passes (ref <= stored, as shadowLookup on the CPU has it):
+// a surface at exactly the depth it wrote is lit. Depths of three exact binary fractions, so
+// equality really happens at a third of the taps.
+TEST_F(Pcf, AStoredDepthEqualToTheReferenceIsLit) {
+  const int w = 16, h = 12;
+  std::mt19937 rng(3);
+  const float levels[3] = {0.25f, 0.5f, 0.75f};
+  std::vector<float> depth(w * h);
+  for (float& d : depth) d = levels[rng() % 3];
+  const float ref = 0.5f;
+  const auto lit = run(w, h, depth, ref);
+  int allLit = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const int k = litTaps(w, h, depth, ref, x, y);
+      allLit += k == 9;
+      ASSERT_NEAR(lit[y * w + x], k / 9.0f, 1e-6f) << "at " << x << "," << y;
+    }
+  EXPECT_LT(allLit, w * h / 4) << "most pixels should see a tap at 0.25";
+}
+
 }  // namespace
 }  // namespace ew
