@@ -225,5 +225,39 @@ TEST(Effects, NamesRoundTrip) {
   EXPECT_EQ(e.parallax, ParallaxMode::Off);
 }
 
+// Each name reaches its own switch and no other: turning one off from the defaults changes
+// exactly the field the table below names (a name pointing at another effect's field still
+// round-trips through effectEnabled, so NamesRoundTrip cannot tell).
+TEST(Effects, EachNameSwitchesExactlyItsOwnEffect) {
+  const auto fields = [](const Effects& e) {
+    return std::vector<int>{e.normalMapping, e.specularMapping, static_cast<int>(e.parallax), e.anisotropic,
+                            e.culling,       e.animation,       e.bloom,                      e.shadows};
+  };
+  const struct { const char* name; size_t field; int off; } table[] = {
+      {"normal-map", 0, 0}, {"specular-map", 1, 0}, {"parallax", 2, static_cast<int>(ParallaxMode::Off)},
+      {"pom", 2, static_cast<int>(ParallaxMode::Offset)}, {"aniso", 3, 0}, {"culling", 4, 0},
+      {"animation", 5, 0}, {"bloom", 6, 0}, {"shadows", 7, 0}};
+  ASSERT_EQ(std::size(table), std::size(kEffectNames));
+  for (const auto& row : table) {
+    Effects e;
+    ASSERT_TRUE(setEffect(e, row.name, false)) << row.name;
+    std::vector<int> expected = fields(Effects{});
+    expected[row.field] = row.off;
+    EXPECT_EQ(fields(e), expected) << row.name;
+  }
+  // Both parallax switches off, in either order, leave no parallax: "pom" off must not bring the
+  // offset mapping back once "parallax" is off (--disable parallax --disable pom).
+  Effects e;
+  setEffect(e, "parallax", false);
+  setEffect(e, "pom", false);
+  EXPECT_EQ(e.parallax, ParallaxMode::Off);
+  // "parallax" on keeps the offset mapping when "pom" is off, and brings occlusion back from none.
+  setEffect(e, "parallax", true);
+  EXPECT_EQ(e.parallax, ParallaxMode::Occlusion);
+  setEffect(e, "pom", false);
+  setEffect(e, "parallax", true);
+  EXPECT_EQ(e.parallax, ParallaxMode::Offset);
+}
+
 }  // namespace
 }  // namespace ew
