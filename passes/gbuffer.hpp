@@ -80,6 +80,8 @@ public:
   GBufferOut add(RenderGraph& graph, const FrameInputs& frame, std::span<const DrawItem> items);
   GBufferSettings settings;
   const GBufferStats& stats() const { return stats_; }  // of the last add()
+  // The anisotropy the room's maps are sampled with, as GL holds it (1 = none).
+  float anisotropy() const;
   size_t programs() const { return variants_.size(); }  // the variants compiled so far
 
 private:

@@ -162,6 +162,26 @@ TEST_F(Materials, NormalMapIsResolvedThroughTheTangentFrame) {
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(at(normal, W / 2, H / 2)[c], N[c], 1e-3f);
 }
 
+// Tangents that lean towards the normal (as interpolation across a curved mesh leaves them): the
+// shader makes the tangent square to the normal first, as tangentFrame does, so the resolved
+// normal is the map's normal in that orthonormal frame.
+TEST_F(Materials, ALeaningTangentIsMadeSquareToTheNormal) {
+  const glm::vec3 ts = glm::normalize(glm::vec3(0.5f, -0.3f, 0.8f));
+  const glm::u8vec4 texel(glm::round((ts * 0.5f + 0.5f) * 255.0f), 255);
+  const GpuTexture map(constantImage(texel), "Test.Normal");
+  Material m;
+  m.normalMap = &map;
+  MeshData q = floorQuad();
+  const glm::vec4 leaning(glm::normalize(glm::vec3(q.vertices[0].tangent) + glm::vec3(0, 0.6f, 0)), q.vertices[0].tangent.w);
+  for (Vertex& v : q.vertices) v.tangent = leaning;
+  render(q, glm::mat4(1.0f), m, {0, 0, 0}, {0.3f, 1.0f, 0.2f}, 2.0f);
+  const glm::vec3 n = decodeNormalMap(glm::vec4(texel) / 255.0f, false, 1.0f);
+  const TangentFrame f = tangentFrame({0, 1, 0}, leaning);
+  ASSERT_NEAR(glm::dot(f.t, f.n), 0.0f, 1e-6f);
+  const glm::vec3 expected = glm::normalize(f.t * n.x + f.b * n.y + f.n * n.z);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(at(normal, W / 2, H / 2)[c], expected[c], 2e-3f);
+}
+
 // A mirrored instance (x -> -x) with its winding reversed so it still faces the camera: the
 // bitangent must stay the mirrored image of the original, not flip with the cross product.
 TEST_F(Materials, NormalMapOnAMirroredInstance) {

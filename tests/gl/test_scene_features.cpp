@@ -3,6 +3,8 @@
 // CPU's pose, every caster redrawn. The results must be the same bytes.
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <algorithm>
+
 #include "gl_test.hpp"
 #include "renderer.hpp"
 
@@ -208,6 +210,21 @@ TEST_F(SceneFeatures, ShadowsAndBloomSwitchOff) {
   r.render(scene, scene.camera, W, H, nullptr);
   EXPECT_EQ(r.graph.profiler().passes(), (std::vector<std::string>{"GBuffer", "Lighting", "Tonemap"}));
   EXPECT_NE(gbuffer(r, "Tonemap.LDR"), full);
+}
+
+// The room's maps get 16x anisotropic filtering where the driver has it (llvmpipe: 16), none
+// with the switch off; read back from the sampler GL holds, after a frame.
+TEST_F(SceneFeatures, AnisotropicFilteringIsSixteenTimesOrTheDriversMost) {
+  GLfloat most = 1.0f;
+  glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY, &most);
+  ASSERT_GT(most, 1.0f) << "GL 4.6 / ARB_texture_filter_anisotropic expected";
+  Scene scene = makeTestScene();
+  Renderer r(gl::Profiler::Mode::CpuSync);
+  r.render(scene, scene.camera, W, H, nullptr);
+  EXPECT_EQ(r.gbuffer.anisotropy(), std::min(16.0f, most));
+  r.effects.anisotropic = false;
+  r.render(scene, scene.camera, W, H, nullptr);
+  EXPECT_EQ(r.gbuffer.anisotropy(), 1.0f);
 }
 
 TEST(Effects, NamesRoundTrip) {
