@@ -150,10 +150,10 @@ GBufferOut GBufferPass::add(RenderGraph& graph, const FrameInputs& frame, std::s
   return out;
 }
 
-
 float GBufferPass::anisotropy() const {
   GLfloat level = 1.0f;
   glGetSamplerParameterfv(anisotropicSampler_.id(), GL_TEXTURE_MAX_ANISOTROPY, &level);
   return level;
 }
+
 }  // namespace ew
