@@ -96,6 +96,19 @@ protected:
     const size_t i = (static_cast<size_t>(y) * W + x) * 4;
     return {buffer[i], buffer[i + 1], buffer[i + 2]};
   }
+  // Renders q placed by model with a constant RGB normal map holding the tangent-space normal ts
+  // (in 8 bits, from the floor's camera), and expects GBuffer.Normal's centre pixel to be the
+  // stored texel's normal taken through the frame t, b, n.
+  void expectConstantNormalMapThrough(const MeshData& q, const glm::mat4& model, glm::vec3 ts, const TangentFrame& f) {
+    const glm::u8vec4 texel(glm::round((ts * 0.5f + 0.5f) * 255.0f), 255);
+    const GpuTexture map(constantImage(texel), "Test.Normal");
+    Material m;
+    m.normalMap = &map;
+    render(q, model, m, {0, 0, 0}, {0.3f, 1.0f, 0.2f}, 2.0f);
+    const glm::vec3 n = decodeNormalMap(glm::vec4(texel) / 255.0f, false, 1.0f);
+    const glm::vec3 expected = glm::normalize(f.t * n.x + f.b * n.y + f.n * n.z);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(at(normal, W / 2, H / 2)[c], expected[c], 2e-3f);
+  }
   // The uv of the floor quad (mirrored in u with `mirroredU`) where pixel (x, y) sees it.
   glm::vec2 floorUv(int x, int y) const {
     const glm::vec3 p = floorHit(x, y);
@@ -166,39 +179,23 @@ TEST_F(Materials, NormalMapIsResolvedThroughTheTangentFrame) {
 // shader makes the tangent square to the normal first, as tangentFrame does, so the resolved
 // normal is the map's normal in that orthonormal frame.
 TEST_F(Materials, ALeaningTangentIsMadeSquareToTheNormal) {
-  const glm::vec3 ts = glm::normalize(glm::vec3(0.5f, -0.3f, 0.8f));
-  const glm::u8vec4 texel(glm::round((ts * 0.5f + 0.5f) * 255.0f), 255);
-  const GpuTexture map(constantImage(texel), "Test.Normal");
-  Material m;
-  m.normalMap = &map;
   MeshData q = floorQuad();
   const glm::vec4 leaning(glm::normalize(glm::vec3(q.vertices[0].tangent) + glm::vec3(0, 0.6f, 0)), q.vertices[0].tangent.w);
   for (Vertex& v : q.vertices) v.tangent = leaning;
-  render(q, glm::mat4(1.0f), m, {0, 0, 0}, {0.3f, 1.0f, 0.2f}, 2.0f);
-  const glm::vec3 n = decodeNormalMap(glm::vec4(texel) / 255.0f, false, 1.0f);
   const TangentFrame f = tangentFrame({0, 1, 0}, leaning);
   ASSERT_NEAR(glm::dot(f.t, f.n), 0.0f, 1e-6f);
-  const glm::vec3 expected = glm::normalize(f.t * n.x + f.b * n.y + f.n * n.z);
-  for (int c = 0; c < 3; ++c) EXPECT_NEAR(at(normal, W / 2, H / 2)[c], expected[c], 2e-3f);
+  expectConstantNormalMapThrough(q, glm::mat4(1.0f), glm::normalize(glm::vec3(0.5f, -0.3f, 0.8f)), f);
 }
 
 // A mirrored instance (x -> -x) with its winding reversed so it still faces the camera: the
 // bitangent must stay the mirrored image of the original, not flip with the cross product.
 TEST_F(Materials, NormalMapOnAMirroredInstance) {
-  const glm::vec3 ts = glm::normalize(glm::vec3(0.3f, -0.4f, 0.85f));
-  const glm::u8vec4 texel(glm::round((ts * 0.5f + 0.5f) * 255.0f), 255);
-  const GpuTexture map(constantImage(texel), "Test.Normal");
-  Material m;
-  m.normalMap = &map;
   MeshData q = floorQuad();
   std::swap(q.indices[1], q.indices[2]);
   std::swap(q.indices[4], q.indices[5]);
   const glm::mat4 mirror = glm::scale(glm::mat4(1.0f), glm::vec3(-1, 1, 1));
-  render(q, mirror, m, {0, 0, 0}, {0.3f, 1.0f, 0.2f}, 2.0f);
-  const glm::vec3 n = decodeNormalMap(glm::vec4(texel) / 255.0f, false, 1.0f);
-  const glm::vec3 T(-1, 0, 0), B(0, 0, -1), N(0, 1, 0);  // the mirror's images of the quad's frame
-  const glm::vec3 expected = glm::normalize(T * n.x + B * n.y + N * n.z);
-  for (int c = 0; c < 3; ++c) EXPECT_NEAR(at(normal, W / 2, H / 2)[c], expected[c], 2e-3f);
+  const TangentFrame images{{-1, 0, 0}, {0, 0, -1}, {0, 1, 0}};  // the mirror's images of the quad's frame
+  expectConstantNormalMapThrough(q, mirror, glm::normalize(glm::vec3(0.3f, -0.4f, 0.85f)), images);
 }
 
 // Also for a metal's intensity above 1 (the museum's gold: 8.1), which GBuffer.Specular's half
