@@ -73,8 +73,10 @@ add_library(edelweiss_core STATIC
 )
 target_include_directories(edelweiss_core PUBLIC src passes shaders ${CMAKE_SOURCE_DIR})
 target_include_directories(edelweiss_core PRIVATE ${RENDERDOC_INCLUDE_DIR})
+# The shader root only where it is read, so that a checkout elsewhere recompiles one file.
+set_source_files_properties(src/gl/shader.cpp PROPERTIES
+  COMPILE_DEFINITIONS EDELWEISS_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders")
 target_compile_definitions(edelweiss_core PUBLIC
-  EDELWEISS_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders"
   EDELWEISS_FONT="${EDELWEISS_FONT}"
   GLM_FORCE_XYZW_ONLY)
 target_compile_options(edelweiss_core PRIVATE -Wall -Wextra -Wpedantic)
