@@ -68,20 +68,6 @@ void interpolateScalar(const Keyframe& a, const Keyframe& b, float f, std::span<
   }
 }
 
-SoaKeyframe toSoa(const Keyframe& key) {
-  SoaKeyframe s;
-  s.vertexCount = key.vertices.size();
-  const size_t blocks = (s.vertexCount + 3) / 4;
-  s.data.resize(blocks * kBlockFloats);
-  const float* flat = reinterpret_cast<const float*>(key.vertices.data());
-  for (size_t block = 0; block < blocks; ++block)
-    for (size_t lane = 0; lane < 4; ++lane) {
-      const size_t v = std::min(block * 4 + lane, s.vertexCount - 1);
-      for (size_t c = 0; c < kFloats; ++c) s.data[block * kBlockFloats + c * 4 + lane] = flat[v * kFloats + c];
-    }
-  return s;
-}
-
 #ifdef EW_ANIMATION_SSE
 namespace {
 // renormalise() on four vectors: x, y, z in, and key a's components as the fallback.
@@ -103,7 +89,7 @@ void renormalise4(__m128& x, __m128& y, __m128& z, const float* fallback) {
 }
 }  // namespace
 
-void interpolateSse(const SoaKeyframe& a, const SoaKeyframe& b, float f, std::span<KeyVertex> out) {
+void interpolateSse(SoaKeyView a, SoaKeyView b, float f, std::span<KeyVertex> out) {
   checkCounts(a.vertexCount, b.vertexCount, out.size());
   const __m128 vf = _mm_set1_ps(f);
   float* dst = reinterpret_cast<float*>(out.data());
@@ -142,43 +128,47 @@ void interpolateSse(const SoaKeyframe& a, const SoaKeyframe& b, float f, std::sp
   }
 }
 #else
-void interpolateSse(const SoaKeyframe& a, const SoaKeyframe& b, float f, std::span<KeyVertex> out) {
+void interpolateSse(SoaKeyView a, SoaKeyView b, float f, std::span<KeyVertex> out) {
   // No SSE here: the reference, on the keys taken back out of their blocks.
   checkCounts(a.vertexCount, b.vertexCount, out.size());
-  const auto aos = [&](const SoaKeyframe& s) {
-    Keyframe k;
-    k.vertices.resize(out.size());
-    float* flat = reinterpret_cast<float*>(k.vertices.data());
-    for (size_t v = 0; v < out.size(); ++v)
-      for (size_t c = 0; c < kFloats; ++c) flat[v * kFloats + c] = s.data[(v / 4) * kBlockFloats + c * 4 + v % 4];
-    return k;
-  };
-  interpolateScalar(aos(a), aos(b), f, out);
+  interpolateScalar(toAos(a, 0.0f), toAos(b, 0.0f), f, out);
 }
 #endif
 
-KeyframeTrack::KeyframeTrack(std::vector<Keyframe> keys) : keys_(std::move(keys)) {
-  for (size_t i = 0; i < keys_.size(); ++i) {
-    if (keys_[i].vertices.size() != keys_[0].vertices.size())
-      throw std::invalid_argument("keyframe " + std::to_string(i) + " has " + std::to_string(keys_[i].vertices.size()) +
-                                  " vertices, keyframe 0 has " + std::to_string(keys_[0].vertices.size()));
-    if (i > 0 && !(keys_[i].time > keys_[i - 1].time))
+KeyframeTrack::KeyframeTrack(const std::vector<Keyframe>& keys) {
+  struct Owned {
+    std::vector<SoaKeyframe> keys;
+    std::vector<float> times;
+  };
+  auto owned = std::make_shared<Owned>();
+  for (size_t i = 0; i < keys.size(); ++i) {
+    if (keys[i].vertices.size() != keys[0].vertices.size())
+      throw std::invalid_argument("keyframe " + std::to_string(i) + " has " + std::to_string(keys[i].vertices.size()) +
+                                  " vertices, keyframe 0 has " + std::to_string(keys[0].vertices.size()));
+    if (i > 0 && !(keys[i].time > keys[i - 1].time))
       throw std::invalid_argument("keyframe " + std::to_string(i) + " time is not after the one before");
-    times_.push_back(keys_[i].time);
-    soa_.push_back(toSoa(keys_[i]));
+    owned->times.push_back(keys[i].time);
+    owned->keys.push_back(toSoa(keys[i]));
   }
+  keys_.assign(owned->keys.begin(), owned->keys.end());
+  times_ = owned->times;
+  storage_ = std::move(owned);
+}
+
+KeyframeTrack::KeyframeTrack(const MappedMesh& mesh) : storage_(mesh.file), times_(mesh.keyTimes) {
+  for (size_t k = 0; k < mesh.keyCount(); ++k) keys_.push_back(mesh.key(k));
 }
 
 void KeyframeTrack::evaluate(double t, std::span<KeyVertex> out) const {
   if (keys_.empty()) throw std::invalid_argument("no keyframes to evaluate");
   const KeyBlend k = at(t);
-  interpolateSse(soa_[k.a], soa_[k.b], k.f, out);
+  interpolateSse(keys_[k.a], keys_[k.b], k.f, out);
 }
 
 void KeyframeTrack::evaluateScalar(double t, std::span<KeyVertex> out) const {
   if (keys_.empty()) throw std::invalid_argument("no keyframes to evaluate");
   const KeyBlend k = at(t);
-  interpolateScalar(keys_[k.a], keys_[k.b], k.f, out);
+  interpolateScalar(toAos(keys_[k.a], times_[k.a]), toAos(keys_[k.b], times_[k.b]), k.f, out);
 }
 
 }  // namespace ew

@@ -5,12 +5,14 @@
 //
 // Two implementations of the blend compute the same thing with the same float operations in
 // the same order: interpolateScalar, the plain reference over the keys as loaded, and
-// interpolateSse, four vertices at a time (SSE2, the x86-64 baseline) over keys rearranged once
-// at load time (KeyframeTrack) into blocks of four vertices, one register per component, so that
-// all the arithmetic is vertical and only the output needs shuffling back into KeyVertex[]. Both
+// interpolateSse, four vertices at a time (SSE2, the x86-64 baseline) over keys laid out in
+// blocks of four vertices, one register per component (SoaKeyView, the .ewmesh file's own layout
+// of its poses: a mapped file's keys are blended where they lie), so that all the arithmetic is
+// vertical and only the output needs shuffling back into KeyVertex[]. Both
 // renormalise with a correctly rounded sqrt and division (no rsqrt estimate), so their results
 // are the same bit for bit. Off x86 the SSE entry points run the scalar code.
 #pragma once
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -40,37 +42,33 @@ KeyBlend findKeys(std::span<const float> times, double t);
 // must not exceed either key's count.
 void interpolateScalar(const Keyframe& a, const Keyframe& b, float f, std::span<KeyVertex> out);
 
-// One key rearranged for SSE: per block of 4 vertices, 9 runs of 4 floats (px, py, pz, nx, ny,
-// nz, tx, ty, tz), the last block padded with copies of the last vertex.
-struct SoaKeyframe {
-  size_t vertexCount = 0;
-  std::vector<float> data;  // 36 floats per block
-};
-SoaKeyframe toSoa(const Keyframe& key);
+// The same blend as interpolateScalar, four vertices at a time (toSoa's blocks, src/mesh_format.hpp);
+// out.size() <= the keys' counts.
+void interpolateSse(SoaKeyView a, SoaKeyView b, float f, std::span<KeyVertex> out);
 
-// The same blend as interpolateScalar, four vertices at a time; out.size() <= the keys' counts.
-void interpolateSse(const SoaKeyframe& a, const SoaKeyframe& b, float f, std::span<KeyVertex> out);
-
-// A mesh's keyframes, held both ways: as loaded for the reference, rearranged for SSE.
+// A mesh's keyframes in blocks: a mapped file's where they lie, or keys given as arrays put into
+// blocks once. The reference takes the two keys it blends back out of their blocks (toAos) each
+// time: it is for tests and comparisons, not for every frame.
 class KeyframeTrack {
 public:
-  // The keys as the .ewmesh loader checked them: times increasing, all with the same vertex count.
-  explicit KeyframeTrack(std::vector<Keyframe> keys);
-  size_t vertexCount() const { return keys_.empty() ? 0 : keys_[0].vertices.size(); }
+  // Times increasing, all keys with the same vertex count.
+  explicit KeyframeTrack(const std::vector<Keyframe>& keys);
+  // The keys of a mapped .ewmesh, as mapMeshFile checked them; the track keeps the mapping.
+  explicit KeyframeTrack(const MappedMesh& mesh);
+  size_t vertexCount() const { return keys_.empty() ? 0 : keys_[0].vertexCount; }
   size_t keyCount() const { return keys_.size(); }
   std::span<const float> times() const { return times_; }
   float period() const { return times_.empty() ? 0.0f : times_.back() - times_.front(); }
   KeyBlend at(double t) const { return findKeys(times_, t); }
-  const Keyframe& key(size_t i) const { return keys_[i]; }
-  const SoaKeyframe& soaKey(size_t i) const { return soa_[i]; }
+  SoaKeyView key(size_t i) const { return keys_[i]; }
   // The pose at time t into out (vertexCount() vertices).
   void evaluate(double t, std::span<KeyVertex> out) const;        // SSE
   void evaluateScalar(double t, std::span<KeyVertex> out) const;  // the reference
 
 private:
-  std::vector<Keyframe> keys_;
-  std::vector<SoaKeyframe> soa_;
-  std::vector<float> times_;
+  std::shared_ptr<const void> storage_;  // what keys_ and times_ point into
+  std::vector<SoaKeyView> keys_;
+  std::span<const float> times_;
 };
 
 }  // namespace ew

@@ -69,7 +69,9 @@ std::vector<uint8_t> encodeDds(const DdsImage& img) {
   return b;
 }
 
-bool decodeDds(std::span<const uint8_t> bytes, const std::string& name, DdsImage& out, std::string& error) {
+namespace {
+// The header checked and read into `out` (all but its blocks), which are the bytes after it.
+bool parseDds(std::span<const uint8_t> bytes, const std::string& name, DdsImage& out, std::string& error) {
   const auto fail = [&](const std::string& why) {
     error = name + ": " + why;
     return false;
@@ -109,14 +111,35 @@ bool decodeDds(std::span<const uint8_t> bytes, const std::string& name, DdsImage
   if (have != need)
     return fail(std::to_string(img.levels) + " levels of " + std::to_string(w) + "x" + std::to_string(h) + " need " +
                 std::to_string(need) + " bytes of blocks, the file has " + std::to_string(have) + (have < need ? " (truncated)" : ""));
+  out = std::move(img);
+  return true;
+}
+}  // namespace
+
+bool decodeDds(std::span<const uint8_t> bytes, const std::string& name, DdsImage& out, std::string& error) {
+  DdsImage img;
+  if (!parseDds(bytes, name, img, error)) return false;
   img.data.assign(bytes.begin() + kFileHeaderBytes, bytes.end());
   out = std::move(img);
   return true;
 }
 
 bool loadDdsFile(const std::filesystem::path& path, DdsImage& out, std::string& error) {
-  std::vector<uint8_t> bytes;
-  return readFile(path, bytes, error) && decodeDds(bytes, path.string(), out, error);
+  MappedFile file;
+  return file.open(path, error) && decodeDds(file.bytes(), path.string(), out, error);
+}
+
+DdsMap mapDdsFile(const std::filesystem::path& path, DdsImage& out, std::string& error) {
+  auto file = std::make_shared<MappedFile>();
+  if (!file->open(path, error)) return DdsMap::Bad;
+  const std::span<const uint8_t> bytes = file->bytes();
+  if (bytes.size() < 4 || get32(bytes.data(), 0) != kMagic) return DdsMap::NotDds;
+  DdsImage img;
+  if (!parseDds(bytes, path.string(), img, error)) return DdsMap::Bad;
+  img.mappedBlocks = bytes.subspan(kFileHeaderBytes);
+  img.file = std::move(file);
+  out = std::move(img);
+  return DdsMap::Mapped;
 }
 
 }  // namespace ew

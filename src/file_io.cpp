@@ -10,6 +10,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+// Compiled here with this build's flags (libxxhash-dev ships the whole implementation in the header).
+#define XXH_INLINE_ALL
+#include <xxhash.h>
+
 namespace ew {
 
 namespace {
@@ -124,5 +128,7 @@ uint64_t fnv1a64(std::span<const uint8_t> bytes) {
   }
   return h;
 }
+
+uint64_t xxh3(std::span<const uint8_t> bytes) { return XXH3_64bits(bytes.data(), bytes.size()); }
 
 }  // namespace ew

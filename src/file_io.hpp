@@ -33,7 +33,10 @@ bool writeFileAtomic(const std::filesystem::path& path, std::span<const uint8_t>
 // The temporary name writeFileAtomic and the image writer use: ".<stem>.partial<ext>".
 std::filesystem::path partialPath(const std::filesystem::path& path);
 
-// FNV-1a, 64 bit: the mesh format's checksum. Not cryptographic; it catches damage.
+// FNV-1a, 64 bit, for short keys. Not cryptographic.
 uint64_t fnv1a64(std::span<const uint8_t> bytes);
+// XXH3, 64 bit, seed 0 (libxxhash): the mesh format's checksum, at memory speed. Not
+// cryptographic; it catches damage.
+uint64_t xxh3(std::span<const uint8_t> bytes);
 
 }  // namespace ew

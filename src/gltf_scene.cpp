@@ -633,9 +633,9 @@ private:
     if (mesh.primitives.size() != 1) throw Bad(what + " names an .ewmesh but has " + num(mesh.primitives.size()) + " primitives, not 1");
     const tinygltf::Primitive& gp = mesh.primitives[0];
     if (gp.mode != -1 && gp.mode != TINYGLTF_MODE_TRIANGLES) throw Bad(what + " names an .ewmesh but is not a triangle list");
-    MeshFile file;
+    MappedMesh file;
     std::string error;
-    if (!loadMeshFile(existing(uri, what + " extras.ewmesh"), file, error)) throw Bad(what + ": " + error);
+    if (!mapMeshFile(existing(uri, what + " extras.ewmesh"), file, error)) throw Bad(what + ": " + error);
     if (const auto it = gp.attributes.find("POSITION"); it != gp.attributes.end()) {
       const tinygltf::Accessor& a = accessor(it->second, what + " POSITION");
       if (a.count != file.mesh.vertices.size())
@@ -645,10 +645,9 @@ private:
     PrimitiveData p;
     p.material = materialFor(gp.material, what + " primitive 0");
     p.name = primitiveName(scene_.meshes[static_cast<size_t>(meshOf_[m])].name, 0, p.material);
-    p.mesh = std::move(file.mesh);
     p.bounds = file.bounds;
-    p.keyframes = std::move(file.keyframes);
-    finish(p);
+    p.box = file.box;
+    p.ewmesh = std::move(file);
     return p;
   }
 
@@ -913,6 +912,9 @@ private:
         return false;
       }
       label = img.path.string();
+      if (const DdsMap m = mapDdsFile(img.path, img.dds.emplace(), why); m != DdsMap::NotDds)  // uploaded from the mapping
+        return m == DdsMap::Mapped && (img.width = img.dds->width, img.height = img.dds->height, true);
+      img.dds.reset();
       if (!readFile(img.path, bytes, why)) return false;
     } else {
       why = what + " has no data";

@@ -60,7 +60,7 @@ TangentFrame tangentFrame(glm::vec3 normal, glm::vec4 tangent) {
   return f;
 }
 
-Aabb computeAabb(const std::vector<Vertex>& vertices) {
+Aabb computeAabb(std::span<const Vertex> vertices) {
   if (vertices.empty()) return {};
   Aabb b{vertices[0].position, vertices[0].position};
   for (const auto& v : vertices) {
@@ -70,7 +70,7 @@ Aabb computeAabb(const std::vector<Vertex>& vertices) {
   return b;
 }
 
-BoundingSphere computeBoundingSphere(const std::vector<Vertex>& vertices) {
+BoundingSphere computeBoundingSphere(std::span<const Vertex> vertices) {
   if (vertices.empty()) return {};
   const Aabb b = computeAabb(vertices);
   BoundingSphere s{(b.min + b.max) * 0.5f, 0.0f};
@@ -143,10 +143,10 @@ MeshData makeSphere(float radius, int slices, int stacks) {
   return m;
 }
 
-GpuMesh::GpuMesh(const MeshData& data, std::string_view name, bool animated)
+GpuMesh::GpuMesh(MeshView data, std::string_view name, bool animated)
     : GpuMesh(data, name, animated, computeBoundingSphere(data.vertices), computeAabb(data.vertices)) {}
 
-GpuMesh::GpuMesh(const MeshData& data, std::string_view name, bool animated, const BoundingSphere& bounds, const Aabb& box)
+GpuMesh::GpuMesh(MeshView data, std::string_view name, bool animated, const BoundingSphere& bounds, const Aabb& box)
     : name_(name),
       vao_(gl::createVertexArray(name_ + ".VAO")),
       vertices_(gl::createBuffer(name_ + ".Vertices")),
@@ -156,8 +156,8 @@ GpuMesh::GpuMesh(const MeshData& data, std::string_view name, bool animated, con
       bounds_(bounds),
       box_(box) {
   const GLuint vao = vao_.id();
-  glNamedBufferStorage(vertices_.id(), static_cast<GLsizeiptr>(data.vertices.size() * sizeof(Vertex)), data.vertices.data(), 0);
-  glNamedBufferStorage(indices_.id(), static_cast<GLsizeiptr>(data.indices.size() * sizeof(uint32_t)), data.indices.data(), 0);
+  glNamedBufferStorage(vertices_.id(), static_cast<GLsizeiptr>(data.vertices.size_bytes()), data.vertices.data(), 0);
+  glNamedBufferStorage(indices_.id(), static_cast<GLsizeiptr>(data.indices.size_bytes()), data.indices.data(), 0);
   glVertexArrayVertexBuffer(vao, 0, vertices_.id(), 0, sizeof(Vertex));
   glVertexArrayElementBuffer(vao, indices_.id());
   const auto attrib = [&](GLuint loc, GLint size, GLuint offset, GLuint binding) {
@@ -173,11 +173,9 @@ GpuMesh::GpuMesh(const MeshData& data, std::string_view name, bool animated, con
   attrib(ATTR_HANDEDNESS, 1, offsetof(Vertex, tangent) + 12, 0);
   if (animated) {
     animatedVertices_ = gl::createBuffer(name_ + ".AnimatedVertices");
-    std::vector<KeyVertex> rest(data.vertices.size());
-    for (size_t i = 0; i < rest.size(); ++i)
-      rest[i] = {data.vertices[i].position, data.vertices[i].normal, glm::vec3(data.vertices[i].tangent)};
-    glNamedBufferStorage(animatedVertices_.id(), static_cast<GLsizeiptr>(rest.size() * sizeof(KeyVertex)), rest.data(),
+    glNamedBufferStorage(animatedVertices_.id(), static_cast<GLsizeiptr>(data.vertices.size() * sizeof(KeyVertex)), nullptr,
                          GL_DYNAMIC_STORAGE_BIT);
+    glClearNamedBufferData(animatedVertices_.id(), GL_R32F, GL_RED, GL_FLOAT, nullptr);
     glVertexArrayVertexBuffer(vao, 1, animatedVertices_.id(), 0, sizeof(KeyVertex));
     attrib(ATTR_POSITION, 3, offsetof(KeyVertex, position), 1);
     attrib(ATTR_NORMAL, 3, offsetof(KeyVertex, normal), 1);

@@ -29,6 +29,15 @@ struct MeshData {
   std::vector<uint32_t> indices;  // triangles, counter-clockwise seen from the front
 };
 
+// A mesh's vertices and indices where they lie: in a MeshData, or in a mapped .ewmesh.
+struct MeshView {
+  std::span<const Vertex> vertices;
+  std::span<const uint32_t> indices;
+  MeshView() = default;
+  MeshView(std::span<const Vertex> v, std::span<const uint32_t> i) : vertices(v), indices(i) {}
+  MeshView(const MeshData& m) : vertices(m.vertices), indices(m.indices) {}  // NOLINT: implicit on purpose
+};
+
 // Per-vertex tangents from the uv layout (Lengyel): accumulated over the triangles, made
 // orthogonal to the normal, handedness in w. Vertices without a usable uv gradient get any
 // unit vector orthogonal to the normal.
@@ -42,8 +51,8 @@ struct TangentFrame {
   glm::vec3 t, b, n;
 };
 TangentFrame tangentFrame(glm::vec3 normal, glm::vec4 tangent);
-BoundingSphere computeBoundingSphere(const std::vector<Vertex>& vertices);
-Aabb computeAabb(const std::vector<Vertex>& vertices);
+BoundingSphere computeBoundingSphere(std::span<const Vertex> vertices);
+Aabb computeAabb(std::span<const Vertex> vertices);
 // A sphere holding a mesh (its own sphere and box given) placed by `model`: the smaller of the
 // mesh's sphere scaled by the largest axis (tight for uniform scale) and the placed box's
 // circumsphere (tight for a stretched one: a pillar is a cube scaled 0.6 x 3 x 0.6).
@@ -56,13 +65,16 @@ MeshData makeSphere(float radius, int slices, int stacks);
 
 struct KeyVertex;
 
-// A mesh in GPU buffers. An animated one streams position, normal and tangent from a second,
-// dynamic buffer (KeyVertex[], written by update()), and keeps uv and handedness in the static one.
+// A mesh in GPU buffers, each filled by one call from the data where it lies (a mapped .ewmesh's
+// sections go up as they are). An animated one streams position, normal and tangent from a
+// second, dynamic buffer (KeyVertex[]), and keeps uv and handedness in the static one; that
+// stream is zero (nothing drawn) until update() writes a pose, as Scene::animate does before
+// every frame.
 class GpuMesh {
 public:
-  GpuMesh(const MeshData& data, std::string_view name, bool animated = false);
+  GpuMesh(MeshView data, std::string_view name, bool animated = false);
   // Bounds to use instead of the vertices' own: an animated mesh's must hold every pose.
-  GpuMesh(const MeshData& data, std::string_view name, bool animated, const BoundingSphere& bounds, const Aabb& box);
+  GpuMesh(MeshView data, std::string_view name, bool animated, const BoundingSphere& bounds, const Aabb& box);
   // Draws `count` instances whose InstanceTransforms lie at `offset` in `instances`.
   void drawInstanced(GLuint instances, size_t offset, uint32_t count) const;
   // The animated stream: vertexCount() vertices.

@@ -126,11 +126,11 @@ Scene makeScene(SceneData&& data, std::string name) {
   for (size_t g = 0; g < data.meshes.size(); ++g)
     for (size_t p = 0; p < data.meshes[g].primitives.size(); ++p) {
       PrimitiveData& prim = data.meshes[g].primitives[p];
-      const bool animated = !prim.keyframes.empty();
+      const bool animated = prim.animated();
       const std::string label = "Mesh." + data.meshes[g].name + (data.meshes[g].primitives.size() > 1 ? "." + std::to_string(p) : "");
-      s.meshes.push_back(std::make_unique<GpuMesh>(prim.mesh, label, animated, prim.bounds, prim.box));
+      s.meshes.push_back(std::make_unique<GpuMesh>(prim.view(), label, animated, prim.bounds, prim.box));
       meshes[g].push_back(s.meshes.back().get());
-      if (animated) s.animated.push_back({s.meshes.back().get(), KeyframeTrack(std::move(prim.keyframes)), {}});
+      if (animated) s.animated.push_back({s.meshes.back().get(), KeyframeTrack(prim.ewmesh), {}});
     }
   bool shell = false;
   Aabb room{glm::vec3(1e30f), glm::vec3(-1e30f)};

@@ -48,11 +48,13 @@ struct MaterialData {
 
 struct PrimitiveData {
   std::string name;
-  MeshData mesh;  // triangle list, counter-clockwise in front
+  MeshData mesh;      // from the glTF's accessors: a triangle list, counter-clockwise in front
+  MappedMesh ewmesh;  // from an .ewmesh instead (mesh then empty): the mapped file, its keyframes too
   int material = 0;
-  BoundingSphere bounds;            // in the mesh's own space
-  Aabb box;                         // likewise
-  std::vector<Keyframe> keyframes;  // vertex animation (from an .ewmesh); empty when static
+  BoundingSphere bounds;  // in the mesh's own space, holding every pose
+  Aabb box;               // likewise
+  MeshView view() const { return ewmesh.file ? ewmesh.mesh : MeshView(mesh); }
+  bool animated() const { return ewmesh.keyCount() > 0; }
 };
 
 struct MeshGroupData {

@@ -29,7 +29,7 @@ GpuTexture::GpuTexture(const ImageData& image, std::string_view label) : texture
     for (int l = 0; l < levels_; ++l) {
       const int w = std::max(1, width_ >> l), h = std::max(1, height_ >> l);
       glCompressedTextureSubImage2D(t, l, 0, 0, w, h, format_, static_cast<GLsizei>(levelBytes(d.format, w, h)),
-                                    d.data.data() + levelOffset(d, l));
+                                    d.blocks().data() + levelOffset(d, l));
     }
   } else {
     if (image.width <= 0 || image.height <= 0 || image.rgba.size() != size_t(image.width) * size_t(image.height) * 4)

@@ -183,6 +183,12 @@ int bakeModel(const std::filesystem::path& manifest, const std::filesystem::path
     low.bounds = ew::computeBoundingSphere(all);
   }
   write(name + ".ewmesh", ew::encodeMesh(low));
+  // The file as written, checked in full: the renderer's load checks its structure, hash and
+  // indices only, the per-vertex content (unit frames, finite floats, the bounds) is checked here.
+  if (const ew::MeshCheck c = ew::checkMeshFile(outDir / (name + ".ewmesh")); !c.ok) {
+    std::filesystem::remove(outDir / (name + ".ewmesh"));
+    throw std::runtime_error(c.line);
+  }
 
   nlohmann::json views = nlohmann::json::array();
   for (const ew::bake::ViewFidelity& v : fid.views) views.push_back(viewFigures(v));

@@ -33,10 +33,10 @@ Keys synthetic(size_t count) {
 Keys load() {
 #ifdef EDELWEISS_ASSET_DIR
   const std::filesystem::path path = std::filesystem::path(EDELWEISS_ASSET_DIR) / "raptor.ewmesh";
-  ew::MeshFile file;
+  ew::MappedMesh file;
   std::string error;
-  if (std::filesystem::exists(path) && ew::loadMeshFile(path, file, error) && file.keyframes.size() >= 2)
-    return Keys{std::make_unique<ew::KeyframeTrack>(std::move(file.keyframes)), path.string()};
+  if (std::filesystem::exists(path) && ew::mapMeshFile(path, file, error) && file.keyCount() >= 2)
+    return Keys{std::make_unique<ew::KeyframeTrack>(file), path.string()};
 #endif
   return synthetic(34626);  // the baked raptor's vertex count
 }
@@ -57,9 +57,10 @@ template <bool Sse>
 void blend(benchmark::State& state) {
   const ew::KeyframeTrack& track = *keys().track;
   std::vector<ew::KeyVertex> out(static_cast<size_t>(state.range(0)));
+  const ew::Keyframe a = ew::toAos(track.key(0), 0.0f), b = ew::toAos(track.key(1), 1.0f);  // the scalar's own layout
   for (auto _ : state) {
-    if (Sse) ew::interpolateSse(track.soaKey(0), track.soaKey(1), 0.37f, out);
-    else ew::interpolateScalar(track.key(0), track.key(1), 0.37f, out);
+    if (Sse) ew::interpolateSse(track.key(0), track.key(1), 0.37f, out);
+    else ew::interpolateScalar(a, b, 0.37f, out);
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
   }

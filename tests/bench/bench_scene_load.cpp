@@ -38,8 +38,8 @@ void load(benchmark::State& state, ew::MeshSource source, bool images) {
     }
     vertices = imageBytes = 0;
     for (const auto& mesh : scene.meshes)
-      for (const auto& p : mesh.primitives) vertices += p.mesh.vertices.size();
-    for (const auto& image : scene.images) imageBytes += image.dds ? image.dds->data.size() : image.rgba.size();
+      for (const auto& p : mesh.primitives) vertices += p.view().vertices.size();
+    for (const auto& image : scene.images) imageBytes += image.dds ? image.dds->blocks().size() : image.rgba.size();
     benchmark::DoNotOptimize(scene);
   }
   state.counters["vertices"] = static_cast<double>(vertices);

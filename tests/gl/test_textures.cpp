@@ -1,8 +1,12 @@
 // DDS textures on the GPU: every mip level goes up block-compressed, byte for byte as the file
 // holds it (read back with glGetCompressedTextureImage), the driver decodes the blocks as
 // libsquish does, and the memory figures are the driver's own.
+#include <filesystem>
 #include <random>
 
+#include <unistd.h>
+
+#include "file_io.hpp"
 #include "gl_test.hpp"
 #include "texture.hpp"
 #include "textures.hpp"
@@ -95,6 +99,32 @@ TEST_F(Textures, ANonSquareDdsKeepsEveryLevel) {
         << "level " << l << " should hold the file's blocks unchanged";
   }
   EXPECT_EQ(t.gpuBytes(), d.data.size());
+}
+
+// A DDS file as the scene loader takes it: mapped, its levels handed to GL from the mapping,
+// byte for byte the file's.
+TEST_F(Textures, AMappedDdsGoesUpFromTheMapping) {
+  DdsImage d{BlockFormat::Dxt5, true, 32, 8, fullMipCount(32, 8), {}};
+  d.data.resize(levelOffset(d, d.levels));
+  for (size_t i = 0; i < d.data.size(); ++i) d.data[i] = static_cast<uint8_t>(i * 37 + 11);
+  const auto path = std::filesystem::temp_directory_path() / ("ew-mapped-" + std::to_string(::getpid()) + ".dds");
+  std::string error;
+  ASSERT_TRUE(writeFileAtomic(path, encodeDds(d), error)) << error;
+  ImageData img;
+  img.name = "mapped.dds";
+  img.dds.emplace();
+  ASSERT_EQ(mapDdsFile(path, *img.dds, error), DdsMap::Mapped) << error;
+  std::filesystem::remove(path);  // the mapping keeps the file's pages
+  ASSERT_TRUE(img.dds->data.empty());
+  const GpuTexture t(img, "Test.MappedDds");
+  ASSERT_EQ(t.levels(), d.levels);
+  for (int l = 0; l < t.levels(); ++l) {
+    const size_t n = levelBytes(d.format, std::max(1, 32 >> l), std::max(1, 8 >> l));
+    std::vector<uint8_t> stored(n);
+    glGetCompressedTextureImage(t.id(), l, static_cast<GLsizei>(n), stored.data());
+    EXPECT_TRUE(std::equal(stored.begin(), stored.end(), d.data.begin() + static_cast<std::ptrdiff_t>(levelOffset(d, l))))
+        << "level " << l << " should hold the file's blocks unchanged";
+  }
 }
 
 TEST_F(Textures, Rgba8GetsAFullMipChain) {

@@ -70,9 +70,9 @@ TEST_F(TourGolden, TheOverviewSeesEveryModelWholeAtAnyAspect) {
       const glm::mat4 toClip = viewProj * inst.world;
       for (const PrimitiveData& prim : group.primitives) {
         std::vector<glm::vec3> points;
-        for (const Vertex& v : prim.mesh.vertices) points.push_back(v.position);
-        for (const Keyframe& k : prim.keyframes)
-          for (const KeyVertex& v : k.vertices) points.push_back(v.position);
+        for (const Vertex& v : prim.view().vertices) points.push_back(v.position);
+        for (size_t k = 0; k < prim.ewmesh.keyCount(); ++k)
+          for (size_t v = 0; v < prim.view().vertices.size(); ++v) points.push_back(prim.ewmesh.keyVertex(k, v).position);
         for (const glm::vec3& p : points) {
           const glm::vec4 c = toClip * glm::vec4(p, 1.0f);
           const float r = c.w > 0.0f ? std::max(std::abs(c.x), std::abs(c.y)) / c.w : 1e9f;

@@ -1,6 +1,9 @@
-// The binary mesh and DDS loaders: round trips, every truncation, damaged and crafted files.
+// The binary mesh and DDS loaders: round trips, every truncation, damaged and crafted files, the
+// load's checks against the deep ones, the SIMD index check against its scalar twin, the
+// checksum against its reference, mapped files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -13,6 +16,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "animation.hpp"
 #include "dds.hpp"
 #include "file_io.hpp"
 #include "mesh_format.hpp"
@@ -20,16 +24,19 @@
 namespace ew {
 namespace {
 
-MeshFile sampleMesh(int keyframes) {
+MeshFile sampleMesh(int keyframes, MeshData mesh = makeBox({1.0f, 0.5f, 2.0f})) {
   MeshFile f;
-  f.mesh = makeBox({1.0f, 0.5f, 2.0f});
-  f.bounds = computeBoundingSphere(f.mesh.vertices);
+  f.mesh = std::move(mesh);
+  std::vector<Vertex> all = f.mesh.vertices;  // the sphere holds every pose
   for (int k = 0; k < keyframes; ++k) {
     Keyframe key{0.5f * k, {}};
-    for (const Vertex& v : f.mesh.vertices)
+    for (const Vertex& v : f.mesh.vertices) {
       key.vertices.push_back({v.position * (1.0f + 0.1f * k), v.normal, glm::vec3(v.tangent)});
+      all.push_back({key.vertices.back().position, {}, {}, {}});
+    }
     f.keyframes.push_back(key);
   }
+  f.bounds = computeBoundingSphere(all);
   return f;
 }
 
@@ -47,6 +54,7 @@ void expectSame(const MeshFile& a, const MeshFile& b) {
   }
 }
 
+// Every check, as decodeMesh makes them; the error.
 std::string meshError(const std::vector<uint8_t>& bytes) {
   MeshFile out;
   std::string error;
@@ -54,17 +62,50 @@ std::string meshError(const std::vector<uint8_t>& bytes) {
   return error;
 }
 
+// The load's checks alone, as mapMeshFile makes them: the error, empty when it accepts.
+std::string loadError(const std::vector<uint8_t>& bytes) {
+  MeshSections out;
+  std::string error;
+  return parseMesh(bytes, "m.ewmesh", out, error) ? std::string() : error;
+}
+
 // Rewrites the trailing checksum so a crafted change reaches the later checks.
 void reseal(std::vector<uint8_t>& b) {
-  const uint64_t h = fnv1a64(std::span(b).first(b.size() - 8));
+  const uint64_t h = xxh3(std::span(b).first(b.size() - 8));
   std::memcpy(b.data() + b.size() - 8, &h, 8);
 }
+
+// The section table's entries (the header comment's layout): 0 vertices, 1 indices, 2 key
+// times, 3 key poses; and where a key pose's float lies (component c: px py pz nx ny nz tx ty tz).
+uint64_t sectionAt(const std::vector<uint8_t>& b, int section) {
+  uint64_t at = 0;
+  std::memcpy(&at, b.data() + 64 + 16 * section, 8);
+  return at;
+}
+size_t keyFloatAt(const std::vector<uint8_t>& b, size_t vertices, size_t key, size_t v, size_t c) {
+  return sectionAt(b, 3) + key * ((vertices + 3) / 4) * 144 + (v / 4) * 144 + (c * 4 + v % 4) * 4;
+}
+template <class T>
+void poke(std::vector<uint8_t>& b, size_t at, const T& value) {
+  std::memcpy(b.data() + at, &value, sizeof(T));
+}
+size_t up64(size_t n) { return (n + 63) / 64 * 64; }
 
 TEST(MeshFormat, RoundTripsExactly) {
   for (int keys : {0, 3}) {
     const MeshFile f = sampleMesh(keys);
     const auto bytes = encodeMesh(f);
-    EXPECT_EQ(bytes.size(), 40 + 24 * 48 + 36 * 4 + keys * (4 + 24 * 36) + 8u);
+    // The header comment's layout: each section at the next multiple of 64.
+    const size_t indices = up64(128 + 24 * 48), times = up64(indices + 36 * 4), poses = up64(times + 4 * keys);
+    const size_t hash = up64(poses + keys * 6 * 144);
+    EXPECT_EQ(sectionAt(bytes, 0), 128u);
+    EXPECT_EQ(sectionAt(bytes, 1), indices);
+    EXPECT_EQ(sectionAt(bytes, 2), times);
+    EXPECT_EQ(sectionAt(bytes, 3), poses);
+    ASSERT_EQ(bytes.size(), hash + 8);
+    uint64_t stored = 0;
+    std::memcpy(&stored, bytes.data() + hash, 8);
+    EXPECT_EQ(stored, xxh3(std::span(bytes).first(hash)));
     MeshFile back;
     std::string error;
     ASSERT_TRUE(decodeMesh(bytes, "m.ewmesh", back, error)) << error;
@@ -85,87 +126,134 @@ TEST(MeshFormat, RejectsEveryTruncation) {
   EXPECT_NE(meshError(longer).find("the file has"), std::string::npos);
 }
 
+// Every byte, by the load's checks alone: past the header (its counts and table are checked
+// against the file size) the hash is what catches it.
 TEST(MeshFormat, RejectsAnyFlippedByte) {
   const auto bytes = encodeMesh(sampleMesh(1));
-  for (size_t n = 0; n < bytes.size(); n += 7) {
+  for (size_t n = 0; n < bytes.size(); ++n) {
     auto bad = bytes;
     bad[n] ^= 0x10;
-    ASSERT_FALSE(meshError(bad).empty()) << "flipped byte " << n;
+    const std::string e = loadError(bad);
+    ASSERT_FALSE(e.empty()) << "flipped byte " << n;
+    if (n >= 24 && (n < 64 || n >= 128)) ASSERT_EQ(e, "m.ewmesh: checksum mismatch: the file is damaged") << n;
   }
   auto bad = bytes;
   bad[bad.size() - 3] ^= 1;  // in the checksum itself
   EXPECT_EQ(meshError(bad), "m.ewmesh: checksum mismatch: the file is damaged");
   bad = bytes;
-  bad[100] ^= 1;  // in a vertex
+  bad[200] ^= 1;  // in a vertex
   EXPECT_EQ(meshError(bad), "m.ewmesh: checksum mismatch: the file is damaged");
+}
+
+// The hash is XXH3-64 with seed 0: the reference values of xxHash's own tests (LLVM's copy of
+// them), over a xorshift byte stream, at lengths that take each of its code paths (0, 1-3,
+// 4-8, 9-16, 17-128, 129-240, one block, several blocks with a partial stripe).
+TEST(MeshFormat, TheChecksumIsXxh3AsItsReferenceGivesIt) {
+  std::vector<uint8_t> a(2243);
+  uint64_t x = 1;
+  for (uint8_t& byte : a) {
+    x ^= x << 13;
+    x ^= x >> 7;
+    x ^= x << 17;
+    byte = static_cast<uint8_t>(x);
+  }
+  const std::pair<size_t, uint64_t> reference[] = {
+      {0, 0x2d06800538d394c2}, {3, 0x6ea2d59aca5c3778},   {8, 0xabc1413da6cd0209},    {16, 0x7e46916754d7c9b8},
+      {17, 0xed4be912ba5f836d}, {129, 0xbc7138129bf065da}, {403, 0xcefeb3ffa532ad8c}, {2048, 0x330ce110cbb79eae},
+      {2243, 0x0979f786a24edde7}};
+  for (const auto& [length, hash] : reference) EXPECT_EQ(xxh3(std::span(a).first(length)), hash) << length << " bytes";
 }
 
 TEST(MeshFormat, RejectsCraftedContent) {
   const auto good = encodeMesh(sampleMesh(2));
-  const size_t indices = 40 + 24 * 48, keys = indices + 36 * 4;
+  const size_t vertices = sectionAt(good, 0), indices = sectionAt(good, 1), times = sectionAt(good, 2);
   auto b = good;
-  const uint32_t past = 24;
-  std::memcpy(b.data() + indices + 4 * 5, &past, 4);
+  poke(b, indices + 4 * 5, uint32_t(24));
   reseal(b);
-  EXPECT_EQ(meshError(b), "m.ewmesh: index 5 is 24, past the 24 vertices");
+  EXPECT_EQ(loadError(b), "m.ewmesh: index 5 is 24, past the 24 vertices");
 
+  // What only the deep check looks at: the load takes these (the bake and `edelweiss check` refuse them).
+  const auto deep = [&](const std::vector<uint8_t>& bytes, const std::string& message) {
+    EXPECT_EQ(loadError(bytes), "") << message;
+    EXPECT_EQ(meshError(bytes), message);
+  };
   b = good;
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  std::memcpy(b.data() + 40 + 48 * 3 + 12, &nan, 4);
+  poke(b, vertices + 48 * 3 + 12, nan);
   reseal(b);
-  EXPECT_EQ(meshError(b), "m.ewmesh: a vertex holds a NaN or infinity");
+  deep(b, "m.ewmesh: a vertex holds a NaN or infinity");
 
   b = good;  // vertex 3's normal made zero: the shaders would turn it into a NaN
-  const float zeros[3] = {0, 0, 0};
-  std::memcpy(b.data() + 40 + 48 * 3 + 12, zeros, 12);
+  poke(b, vertices + 48 * 3 + 12, glm::vec3(0.0f));
   reseal(b);
-  EXPECT_EQ(meshError(b), "m.ewmesh: vertex 3: normal has length 0.000000, not 1");
+  deep(b, "m.ewmesh: vertex 3: normal has length 0.000000, not 1");
   b = good;
-  const float handedness = 0.5f;
-  std::memcpy(b.data() + 40 + 48 * 7 + 36, &handedness, 4);
+  poke(b, vertices + 48 * 7 + 36, 0.5f);
   reseal(b);
-  EXPECT_EQ(meshError(b), "m.ewmesh: vertex 7: handedness is not +1 or -1");
+  deep(b, "m.ewmesh: vertex 7: handedness is not +1 or -1");
   b = good;  // keyframe 1, vertex 2: its tangent doubled
-  float tangent[3];
-  std::memcpy(tangent, b.data() + keys + (4 + 24 * 36) + 4 + 36 * 2 + 24, 12);
-  for (float& t : tangent) t *= 2.0f;
-  std::memcpy(b.data() + keys + (4 + 24 * 36) + 4 + 36 * 2 + 24, tangent, 12);
+  for (size_t c = 6; c < 9; ++c) {
+    float t = 0.0f;
+    std::memcpy(&t, b.data() + keyFloatAt(b, 24, 1, 2, c), 4);
+    poke(b, keyFloatAt(b, 24, 1, 2, c), 2.0f * t);
+  }
   reseal(b);
-  EXPECT_EQ(meshError(b), "m.ewmesh: keyframe 1 vertex 2: tangent has length 2.000000, not 1");
+  deep(b, "m.ewmesh: keyframe 1 vertex 2: tangent has length 2.000000, not 1");
 
   b = good;
-  std::memcpy(b.data() + keys + (4 + 24 * 36) + 4 + 5 * 36 + 16, &nan, 4);  // keyframe 1, vertex 5, normal y
+  poke(b, keyFloatAt(b, 24, 1, 5, 4), nan);  // keyframe 1, vertex 5, normal y
   reseal(b);
-  EXPECT_EQ(meshError(b), "m.ewmesh: keyframe 1 holds a NaN or infinity");
+  deep(b, "m.ewmesh: keyframe 1 holds a NaN or infinity");
 
   b = good;
-  const float earlier = -1.0f;
-  std::memcpy(b.data() + keys + 4 + 24 * 36, &earlier, 4);  // second keyframe's time
+  poke(b, times + 4, -1.0f);  // second keyframe's time
   reseal(b);
-  EXPECT_EQ(meshError(b), "m.ewmesh: keyframe 1 time is not after the one before");
+  EXPECT_EQ(loadError(b), "m.ewmesh: keyframe 1 time is not after the one before");
 
   b = good;
   b[0] = 'X';
   EXPECT_EQ(meshError(b), "m.ewmesh: not an Edelweiss mesh (bad magic)");
   b = good;
-  b[8] = 2;
-  EXPECT_EQ(meshError(b), "m.ewmesh: mesh format version 2, this build reads 1");
+  b[8] = 3;
+  EXPECT_EQ(meshError(b), "m.ewmesh: mesh format version 3, this build reads 2");
   b = good;
-  const uint32_t huge = 0xffffffffu;
-  std::memcpy(b.data() + 12, &huge, 4);
-  std::memcpy(b.data() + 20, &huge, 4);
+  poke(b, 12, 0xffffffffu);
+  poke(b, 20, 0xffffffffu);
   EXPECT_NE(meshError(b).find("overflow"), std::string::npos) << meshError(b);
-  b = good;
-  const uint32_t four = 4;  // 4 indices: not triangles (sizes made to fit)
-  b.resize(40);
-  std::memcpy(b.data() + 16, &four, 4);
-  const uint32_t zero = 0;
-  std::memcpy(b.data() + 20, &zero, 4);
-  const std::vector<uint8_t> vertexData(good.begin() + 40, good.begin() + static_cast<std::ptrdiff_t>(indices + 16));
-  b.insert(b.end(), vertexData.begin(), vertexData.end());
-  b.resize(b.size() + 8);
+  MeshFile four = sampleMesh(0);  // 4 indices: not triangles
+  four.mesh.indices.resize(4);
+  EXPECT_EQ(meshError(encodeMesh(four)), "m.ewmesh: 4 indices is not a whole number of triangles");
+}
+
+// The table must say where the counts put each section: an offset off its 64-byte grid, one
+// on the grid but elsewhere, and a wrong size are each refused, checksum or not.
+TEST(MeshFormat, RejectsMisplacedOrMisalignedSections) {
+  const auto good = encodeMesh(sampleMesh(2));
+  auto b = good;
+  poke(b, 64, uint64_t(132));  // the vertices 4 bytes on
   reseal(b);
-  EXPECT_EQ(meshError(b), "m.ewmesh: 4 indices is not a whole number of triangles");
+  EXPECT_EQ(loadError(b), "m.ewmesh: vertex section at offset 132 is not 64-byte aligned");
+  b = good;
+  poke(b, 64 + 16, sectionAt(good, 1) + 64);
+  reseal(b);
+  EXPECT_EQ(loadError(b), "m.ewmesh: index section at offset " + std::to_string(sectionAt(good, 1) + 64) +
+                              ", 144 bytes: the counts put it at " + std::to_string(sectionAt(good, 1)) + ", 144 bytes");
+  b = good;
+  poke(b, 64 + 16 * 3 + 8, uint64_t(2 * 6 * 144 - 4));  // the key poses' size
+  reseal(b);
+  EXPECT_EQ(loadError(b), "m.ewmesh: key pose section at offset " + std::to_string(sectionAt(good, 3)) + ", 1724 bytes: the counts put it at " +
+                              std::to_string(sectionAt(good, 3)) + ", 1728 bytes");
+  b = good;
+  poke(b, 64 + 16 * 2, uint64_t(sectionAt(good, 2) + 8));  // key times 8 bytes late: still 4-aligned for floats, not on the grid
+  reseal(b);
+  EXPECT_NE(loadError(b).find("key time section at offset"), std::string::npos) << loadError(b);
+  std::vector<uint8_t> shifted(good.size() + 4);  // the whole file at an address that is not 4-aligned
+  const std::span<const uint8_t> odd(shifted.data() + 1, good.size());
+  std::memcpy(shifted.data() + 1, good.data(), good.size());
+  MeshSections out;
+  std::string error;
+  EXPECT_FALSE(parseMesh(odd, "m.ewmesh", out, error));
+  EXPECT_EQ(error, "m.ewmesh: its bytes lie at an unaligned address");
 }
 
 // The edges of the content checks: a repeated keyframe time (a span of no length, which the
@@ -174,32 +262,164 @@ TEST(MeshFormat, RejectsCraftedContent) {
 // keyframe (every vertex is checked, not all but one).
 TEST(MeshFormat, RejectsContentJustPastEachLimit) {
   const auto good = encodeMesh(sampleMesh(2));
-  const size_t keys = 40 + 24 * 48 + 36 * 4, key1 = keys + 4 + 24 * 36;
+  const size_t vertices = sectionAt(good, 0);
   auto b = good;
-  const float same = 0.0f;  // keyframe 0's time
-  std::memcpy(b.data() + key1, &same, 4);
+  poke(b, sectionAt(good, 2) + 4, 0.0f);  // keyframe 1's time, keyframe 0's
   reseal(b);
-  EXPECT_EQ(meshError(b), "m.ewmesh: keyframe 1 time is not after the one before");
+  EXPECT_EQ(loadError(b), "m.ewmesh: keyframe 1 time is not after the one before");
 
   b = good;  // vertex 4's normal 1.01 long
-  float normal[3];
-  std::memcpy(normal, b.data() + 40 + 48 * 4 + 12, 12);
-  for (float& n : normal) n *= 1.01f;
-  std::memcpy(b.data() + 40 + 48 * 4 + 12, normal, 12);
+  glm::vec3 normal;
+  std::memcpy(&normal, b.data() + vertices + 48 * 4 + 12, 12);
+  poke(b, vertices + 48 * 4 + 12, normal * 1.01f);
   reseal(b);
   EXPECT_EQ(meshError(b), "m.ewmesh: vertex 4: normal has length 1.010000, not 1");
 
   b = good;
-  const float negative = -0.5f;
-  std::memcpy(b.data() + 36, &negative, 4);
+  poke(b, 36, -0.5f);
   reseal(b);
-  EXPECT_EQ(meshError(b), "m.ewmesh: bad bounding sphere");
+  EXPECT_EQ(loadError(b), "m.ewmesh: bad bounding sphere");
+  b = good;  // the box's min x past its max x
+  poke(b, 40, 1e6f);
+  reseal(b);
+  EXPECT_EQ(loadError(b), "m.ewmesh: bad box");
 
   b = good;  // keyframe 1, vertex 23 (the last): its normal zero
-  const float zeros[3] = {0, 0, 0};
-  std::memcpy(b.data() + key1 + 4 + 23 * 36 + 12, zeros, 12);
+  for (size_t c = 3; c < 6; ++c) poke(b, keyFloatAt(b, 24, 1, 23, c), 0.0f);
   reseal(b);
   EXPECT_EQ(meshError(b), "m.ewmesh: keyframe 1 vertex 23: normal has length 0.000000, not 1");
+}
+
+// What else the deep check holds a file to: the bounds hold every vertex and pose, the last
+// block's padding copies the last vertex (15 vertices: one lane of padding), the gaps between
+// sections are zero.
+TEST(MeshFormat, TheDeepCheckHoldsBoundsPaddingAndGaps) {
+  const auto good = encodeMesh(sampleMesh(1, makeSphere(1.0f, 4, 2)));
+  MeshFile decoded;
+  std::string error;
+  ASSERT_TRUE(decodeMesh(good, "m.ewmesh", decoded, error)) << error;
+  const size_t vertices = sectionAt(good, 0);
+  auto b = good;
+  glm::vec3 p;
+  std::memcpy(&p, b.data() + vertices + 48 * 6, 12);
+  poke(b, vertices + 48 * 6, p * 1.2f);  // inside the box maybe, not the sphere: it held the poses 1.1 times out
+  reseal(b);
+  EXPECT_EQ(loadError(b), "");
+  EXPECT_EQ(meshError(b), "m.ewmesh: vertex 6 lies outside the bounds");
+  b = good;
+  poke(b, keyFloatAt(b, 15, 0, 9, 1), 50.0f);  // key 0, vertex 9, y
+  reseal(b);
+  EXPECT_EQ(meshError(b), "m.ewmesh: keyframe 0 vertex 9 lies outside the bounds");
+  b = good;
+  poke(b, keyFloatAt(b, 15, 0, 15, 0), 0.25f);  // the padding lane after vertex 14
+  reseal(b);
+  EXPECT_EQ(loadError(b), "");
+  EXPECT_EQ(meshError(b), "m.ewmesh: keyframe 0: its padding is not a copy of the last vertex");
+  b = good;
+  const size_t gap = 128 + 15 * 48;  // after the vertices, before the indices
+  ASSERT_LT(gap, sectionAt(good, 1));
+  b[gap] = 1;
+  reseal(b);
+  EXPECT_EQ(loadError(b), "");
+  EXPECT_EQ(meshError(b), "m.ewmesh: byte " + std::to_string(gap) + ", between two sections, is not 0");
+}
+
+// The index check's SIMD twins against the scalar one: every length up to past a few chunks,
+// the index equal to the vertex count at every position (each lane of each vector, and the
+// tail), two bad ones (the first found), and limits and values that only an unsigned compare
+// gets right.
+TEST(MeshFormat, SimdIndexChecksAgreeWithTheScalarOne) {
+  using Check = size_t (*)(std::span<const uint32_t>, uint32_t);
+  std::vector<std::pair<const char*, Check>> checks = {{"sse2", firstIndexAtLeastSse2}, {"dispatch", firstIndexAtLeast}};
+  if (avx2Available()) checks.emplace_back("avx2", firstIndexAtLeastAvx2);
+  else std::printf("no AVX2 on this CPU: its twin is not compared\n");
+  for (const uint32_t limit : {24u, 0x80000001u, 0xffffffffu}) {
+    for (size_t n = 0; n <= 100; ++n) {
+      std::vector<uint32_t> idx(n);
+      for (size_t i = 0; i < n; ++i) idx[i] = limit - 1 - static_cast<uint32_t>(i % 3);  // the largest valid ones
+      for (const auto& [name, check] : checks) ASSERT_EQ(check(idx, limit), n) << name << " all valid, n " << n;
+      for (size_t at = 0; at < n; ++at) {
+        auto bad = idx;
+        bad[at] = limit;
+        const size_t want = firstIndexAtLeastScalar(bad, limit);
+        ASSERT_EQ(want, at);
+        for (const auto& [name, check] : checks) ASSERT_EQ(check(bad, limit), at) << name << " n " << n << " at " << at << " limit " << limit;
+        if (at + 5 < n) bad[at + 5] = 0xffffffffu;
+        for (const auto& [name, check] : checks) ASSERT_EQ(check(bad, limit), at) << name << " two bad, n " << n << " at " << at;
+      }
+    }
+  }
+  const std::vector<uint32_t> high = {0x80000000u, 5u, 0x7fffffffu};  // above 2^31: negative to a signed compare
+  for (const auto& [name, check] : checks) {
+    EXPECT_EQ(check(high, 0x80000001u), 3u) << name;
+    EXPECT_EQ(check(high, 6u), 0u) << name;
+  }
+}
+
+// The deep check finds what the renderer's load does not look for, by file: the one line for
+// `edelweiss check`.
+TEST(MeshFormat, CheckMeshFileGivesOneLine) {
+  const auto dir = std::filesystem::temp_directory_path() / ("ew-check-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::string error;
+  auto bytes = encodeMesh(sampleMesh(2));
+  ASSERT_TRUE(writeFileAtomic(dir / "good.ewmesh", bytes, error)) << error;
+  MeshCheck c = checkMeshFile(dir / "good.ewmesh");
+  EXPECT_TRUE(c.ok);
+  EXPECT_EQ(c.line, (dir / "good.ewmesh").string() + ": 24 vertices, 12 triangles, 2 keyframes, 0.0 MB, ok");
+  // Hand-made: a tangent 1.5 long, resealed. The load takes it, the check does not.
+  const size_t tangentX = sectionAt(bytes, 0) + 48 * 10 + 24;
+  glm::vec3 tangent;
+  std::memcpy(&tangent, bytes.data() + tangentX, 12);
+  poke(bytes, tangentX, tangent * 1.5f);
+  reseal(bytes);
+  ASSERT_TRUE(writeFileAtomic(dir / "made.ewmesh", bytes, error)) << error;
+  MappedMesh mapped;
+  EXPECT_TRUE(mapMeshFile(dir / "made.ewmesh", mapped, error)) << error;
+  c = checkMeshFile(dir / "made.ewmesh");
+  EXPECT_FALSE(c.ok);
+  EXPECT_EQ(c.line, (dir / "made.ewmesh").string() + ": vertex 10: tangent has length 1.500000, not 1");
+  bytes[300] ^= 4;  // and damaged
+  ASSERT_TRUE(writeFileAtomic(dir / "bad.ewmesh", bytes, error)) << error;
+  c = checkMeshFile(dir / "bad.ewmesh");
+  EXPECT_FALSE(c.ok);
+  EXPECT_EQ(c.line, (dir / "bad.ewmesh").string() + ": checksum mismatch: the file is damaged");
+  c = checkMeshFile(dir / "none.ewmesh");
+  EXPECT_FALSE(c.ok);
+  EXPECT_EQ(c.line, (dir / "none.ewmesh").string() + ": No such file or directory");
+  std::filesystem::remove_all(dir);
+}
+
+// A mapped file's keys drive the animation where they lie, with the same result as the same
+// keys given as arrays; its sections are the file's bytes.
+TEST(MeshFormat, AMappedFilesKeysAnimateAsTheArraysDo) {
+  const auto dir = std::filesystem::temp_directory_path() / ("ew-map-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const MeshFile f = sampleMesh(3, makeSphere(1.0f, 4, 2));
+  std::string error;
+  ASSERT_TRUE(writeMeshFile(dir / "s.ewmesh", f, error)) << error;
+  MappedMesh m;
+  ASSERT_TRUE(mapMeshFile(dir / "s.ewmesh", m, error)) << error;
+  ASSERT_TRUE(m.file);
+  EXPECT_EQ(0, std::memcmp(m.mesh.vertices.data(), f.mesh.vertices.data(), f.mesh.vertices.size() * sizeof(Vertex)));
+  EXPECT_TRUE(std::ranges::equal(m.mesh.indices, f.mesh.indices));
+  ASSERT_EQ(m.keyCount(), 3u);
+  for (size_t k = 0; k < 3; ++k)
+    for (size_t v = 0; v < 15; ++v) {
+      const KeyVertex a = m.keyVertex(k, v), &b = f.keyframes[k].vertices[v];
+      ASSERT_EQ(0, std::memcmp(&a, &b, sizeof a)) << k << " " << v;
+    }
+  const KeyframeTrack mapped(m), arrays(f.keyframes);
+  m = {};  // the track keeps the mapping
+  std::vector<KeyVertex> a(15), b(15), c(15);
+  for (const double t : {0.0, 0.3, 0.75, 1.2}) {
+    mapped.evaluate(t, a);
+    arrays.evaluate(t, b);
+    mapped.evaluateScalar(t, c);
+    EXPECT_EQ(0, std::memcmp(a.data(), b.data(), a.size() * sizeof(KeyVertex))) << t;
+    EXPECT_EQ(0, std::memcmp(a.data(), c.data(), a.size() * sizeof(KeyVertex))) << t;
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(MeshFormat, FilesRoundTripAndMissingOnesAreNamed) {
@@ -222,7 +442,7 @@ TEST(MeshFormat, FilesRoundTripAndMissingOnesAreNamed) {
     ASSERT_TRUE(writeFileAtomic(dir / "cut.ewmesh", std::span(bytes).first(keep), error)) << error;
     EXPECT_FALSE(loadMeshFile(dir / "cut.ewmesh", back, error)) << keep;
     EXPECT_EQ(error.rfind((dir / "cut.ewmesh").string() + ": ", 0), 0u) << error;
-    EXPECT_TRUE(error.find(keep < 64 ? "too short" : "(truncated)") != std::string::npos) << keep << ": " << error;
+    EXPECT_TRUE(error.find(keep < 136 ? "too short" : "(truncated)") != std::string::npos) << keep << ": " << error;
   }
   // A file it may not read (root reads any: the check holds for other users only).
   ASSERT_TRUE(writeFileAtomic(dir / "locked.ewmesh", bytes, error)) << error;

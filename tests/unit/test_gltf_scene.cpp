@@ -14,6 +14,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -455,17 +456,18 @@ TEST_F(Gltf, MeshesNamingAnEwmeshLoadFromItWithTheirKeyframes) {
   EXPECT_LT(between - before, 100000u) << "with meshes from .ewmesh files the .bin is not read";
   EXPECT_GT(bytesRead() - between, 1u << 20);
   const PrimitiveData &pa = a.meshes.at(0).primitives.at(0), &pb = b.meshes.at(0).primitives.at(0);
-  ASSERT_EQ(pa.keyframes.size(), 2u);
-  EXPECT_EQ(pa.keyframes[1].vertices[5].position, file.keyframes[1].vertices[5].position);
-  EXPECT_TRUE(pb.keyframes.empty());
-  ASSERT_EQ(pa.mesh.vertices.size(), pb.mesh.vertices.size());
-  EXPECT_EQ(0, std::memcmp(pa.mesh.vertices.data(), pb.mesh.vertices.data(), pa.mesh.vertices.size() * sizeof(Vertex)));
-  EXPECT_EQ(pa.mesh.indices, pb.mesh.indices);
+  ASSERT_EQ(pa.ewmesh.keyCount(), 2u);
+  EXPECT_EQ(pa.ewmesh.keyVertex(1, 5).position, file.keyframes[1].vertices[5].position);
+  EXPECT_FALSE(pb.animated());
+  EXPECT_TRUE(pa.mesh.vertices.empty()) << "the vertices stay in the mapped file";
+  ASSERT_EQ(pa.view().vertices.size(), pb.mesh.vertices.size());
+  EXPECT_EQ(0, std::memcmp(pa.view().vertices.data(), pb.mesh.vertices.data(), pb.mesh.vertices.size() * sizeof(Vertex)));
+  EXPECT_TRUE(std::ranges::equal(pa.view().indices, pb.mesh.indices));
   EXPECT_EQ(pa.bounds.radius, file.bounds.radius);
   EXPECT_TRUE(a.warnings.empty());
   // A damaged .ewmesh is an error naming both files; a stale one (other vertex count) a warning.
   std::vector<uint8_t> bytes = fileBytes(dir / "box.ewmesh");
-  bytes[100] ^= 1;
+  bytes[200] ^= 1;  // in a vertex
   writeBytes(dir / "box.ewmesh", bytes);
   std::string e = loadError(scene);
   EXPECT_HAS(e, "scene.gltf: mesh 0: ");
@@ -621,7 +623,8 @@ TEST_F(Gltf, JpegAndDdsTexturesAndAMetallicRoughnessMap) {
   }
   const ImageData& n = s.images.at(static_cast<size_t>(m.normalImage));
   ASSERT_TRUE(n.dds);
-  EXPECT_EQ(n.dds->data, dds.data);
+  EXPECT_TRUE(n.dds->file) << "a DDS file is mapped";
+  EXPECT_TRUE(std::ranges::equal(n.dds->blocks(), dds.data));
   EXPECT_TRUE(m.normalIsDxt5nm);
   EXPECT_FALSE(n.srgb);
   // The specular map: per texel the formula's intensity; the exponent from the mean roughness.
@@ -1012,26 +1015,28 @@ TEST(Museum, LoadsFromEwmeshAndFromTheGltfBuffersAlike) {
     for (size_t p = 0; p < a.meshes[m].primitives.size(); ++p) {
       const PrimitiveData &pa = a.meshes[m].primitives[p], &pb = b.meshes[m].primitives[p];
       EXPECT_EQ(pa.name, pb.name);
-      EXPECT_EQ(pa.mesh.indices, pb.mesh.indices) << pa.name;
-      ASSERT_EQ(pa.mesh.vertices.size(), pb.mesh.vertices.size()) << pa.name;
-      for (size_t v = 0; v < pa.mesh.vertices.size(); ++v) {
-        const Vertex &va = pa.mesh.vertices[v], &vb = pb.mesh.vertices[v];
+      EXPECT_TRUE(std::ranges::equal(pa.view().indices, pb.mesh.indices)) << pa.name;
+      ASSERT_EQ(pa.view().vertices.size(), pb.mesh.vertices.size()) << pa.name;
+      for (size_t v = 0; v < pb.mesh.vertices.size(); ++v) {
+        const Vertex &va = pa.view().vertices[v], &vb = pb.mesh.vertices[v];
         ASSERT_EQ(va.position, vb.position) << pa.name << " " << v;
         ASSERT_EQ(va.uv, vb.uv) << pa.name << " " << v;
         ASSERT_LT(glm::distance(va.normal, vb.normal), 1e-6f) << pa.name << " " << v;
         ASSERT_LT(glm::distance(va.tangent, vb.tangent), 1e-6f) << pa.name << " " << v;
       }
       EXPECT_NEAR(pa.bounds.radius, pb.bounds.radius, 1e-5f);
-      EXPECT_EQ(pa.box.min, pb.box.min);
-      EXPECT_EQ(pa.box.max, pb.box.max);
-      EXPECT_TRUE(pb.keyframes.empty()) << "glTF buffers carry no keyframes";
+      EXPECT_FALSE(pb.animated()) << "glTF buffers carry no keyframes";
       if (pa.name.rfind("raptor", 0) == 0) {
         MeshFile raptor;
         std::string error;
         ASSERT_TRUE(loadMeshFile(fs::path(EDELWEISS_ASSET_DIR) / "raptor.ewmesh", raptor, error)) << error;
-        EXPECT_EQ(pa.keyframes.size(), raptor.keyframes.size());
+        EXPECT_EQ(pa.ewmesh.keyCount(), raptor.keyframes.size());
+        // The .ewmesh's box holds every pose, the glTF's the base one.
+        EXPECT_TRUE(glm::all(glm::lessThanEqual(pa.box.min, pb.box.min)) && glm::all(glm::greaterThanEqual(pa.box.max, pb.box.max)));
       } else {
-        EXPECT_TRUE(pa.keyframes.empty()) << pa.name;
+        EXPECT_FALSE(pa.animated()) << pa.name;
+        EXPECT_EQ(pa.box.min, pb.box.min);
+        EXPECT_EQ(pa.box.max, pb.box.max);
       }
     }
   }
