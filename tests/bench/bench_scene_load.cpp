@@ -6,8 +6,13 @@
 //   build/release/tests/scene_load_bench --once ewmesh|gltf-buffers|ewmesh-meshes|gltf-buffers-meshes
 // The first loads again and again in one process, so later loads reuse memory the allocator
 // already has; the second times one load in a fresh process, as the renderer does it, every
-// page of the scene's memory faulted in anew. The page cache is warm in both (run once first).
+// page of the scene's memory faulted in anew, and prints its wall and CPU time (user + sys,
+// getrusage). The page cache is warm in both (run once first). From .ewmesh the meshes and DDS
+// textures stay in their mappings, checked (structure, hash, indices), ready for the upload;
+// from the glTF's buffers they are read and converted into fresh memory.
 #include <benchmark/benchmark.h>
+
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -48,6 +53,12 @@ void load(benchmark::State& state, ew::MeshSource source, bool images) {
 
 double minimum(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 
+double cpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 BENCHMARK_CAPTURE(load, ewmesh_dds, ew::MeshSource::Ewmesh, true)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", minimum);
 BENCHMARK_CAPTURE(load, gltf_buffers_dds, ew::MeshSource::GltfBuffers, true)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", minimum);
 BENCHMARK_CAPTURE(load, ewmesh_meshes_only, ew::MeshSource::Ewmesh, false)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", minimum);
@@ -61,14 +72,16 @@ int once(const std::string& mode) {
   }
   ew::SceneData scene;
   std::string error;
+  const double cpu = cpuSeconds();
   const auto start = std::chrono::steady_clock::now();
   const bool ok = ew::loadGltfScene(kScene, options(ewmesh ? ew::MeshSource::Ewmesh : ew::MeshSource::GltfBuffers, !meshesOnly), scene, error);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const double cpuMs = 1e3 * (cpuSeconds() - cpu);
   if (!ok) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return 1;
   }
-  std::printf("%s %.2f ms\n", mode.c_str(), ms);
+  std::printf("%s %.2f ms wall %.2f ms cpu\n", mode.c_str(), ms, cpuMs);
   return 0;
 }
 
