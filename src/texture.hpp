@@ -1,6 +1,6 @@
 // Material textures on the GPU, from the loaders' images: a DDS goes up block-compressed with its
-// own mip chain (glCompressedTextureSubImage2D, level by level, never decoded on the CPU); RGBA8
-// gets its mips from the driver. Colour maps are sRGB-decoded by the sampler. The memory each
+// own mip chain (glCompressedTextureSubImage2D, level by level, from the mapped file when it is
+// one, never decoded on the CPU); RGBA8 gets its mips from the driver. Colour maps are sRGB-decoded by the sampler. The memory each
 // texture takes is read back from the driver (GL_TEXTURE_COMPRESSED_IMAGE_SIZE), beside what the
 // same levels would take as RGBA8, for the overlay's and --stats' texture figures.
 #pragma once
