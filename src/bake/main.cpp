@@ -37,7 +37,13 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr int kFidelityPixels = 256;  // per side of each fidelity view
+constexpr int kGutter = 4;            // no texel within 4 of two charts: 8 texels between them, clean to mip level 3
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+void writeOut(const std::filesystem::path& dir, const std::string& file, const std::vector<uint8_t>& bytes) {
+  std::string error;
+  if (!ew::writeFileAtomic(dir / file, bytes, error)) throw std::runtime_error(error);
+}
 
 nlohmann::json spreadFigures(const ew::bake::Spread& s) {
   return {{"pixels", s.count}, {"mean", s.mean}, {"median", s.median}, {"p95", s.p95}, {"max", s.max}};
@@ -79,171 +85,188 @@ Detailed loadScan(const std::filesystem::path& path, const nlohmann::json& m) {
   return d;
 }
 
-int bakeModel(const std::filesystem::path& manifest, const std::filesystem::path& outDir, const std::filesystem::path& cache,
-              int threads) {
-  const auto t0 = Clock::now();
-  const nlohmann::json m = ew::bake::readJson(manifest);
-  const std::string name = m.value("name", manifest.stem().string());
-  const size_t triangles = m.value("triangles", 50000u);
-  const int texture = m.value("texture", 2048);
-  if (texture < 64 || texture > 8192 || (texture & (texture - 1)))
-    throw std::runtime_error(manifest.string() + ": texture must be a power of two from 64 to 8192");
-
-  std::optional<ew::bake::Animation> animation;
-  const auto readAnimation = [&](const ew::bake::Sculpt* s) {  // before the long steps, so a bad one fails fast
+// The detailed mesh the manifest names (a sculpt, or a PLY scan from the cache), and its
+// animation, read before the long steps so a bad one fails fast.
+Detailed loadDetailed(const nlohmann::json& m, const std::filesystem::path& manifest, const std::filesystem::path& cache, int threads,
+                      std::optional<ew::bake::Animation>& animation) {
+  const auto readAnimation = [&](const ew::bake::Sculpt* s) {
     if (m.contains("animation")) animation = ew::bake::parseAnimation(m["animation"], manifest.string() + ".animation", s);
   };
-
-  Detailed d;
-  float reach = 0.0f;  // how far around the reduced surface the bake looks for the detailed one
   if (m.contains("sculpt")) {
     const ew::bake::Sculpt s = ew::bake::loadSculpt(manifest.parent_path() / m["sculpt"].get<std::string>());
     readAnimation(&s);
     ew::bake::DetailedMesh dm = ew::bake::meshSculpt(s, threads);
-    d.mesh = std::move(dm.mesh);
-    d.materials = std::move(dm.materials);
-    d.table = s.materials;
-  } else if (m.contains("ply")) {
+    return {std::move(dm.mesh), std::move(dm.materials), s.materials};
+  }
+  if (m.contains("ply")) {
     const std::filesystem::path ply = cache / m["ply"].get<std::string>();
     if (!std::filesystem::exists(ply))
       throw std::runtime_error(ply.string() + " is missing: the build fetches it with `npm pack`; without network, "
                                "configure with -DEDELWEISS_DRAGON_PLY=/path/to/dragon_vrip.ply(.gz)");
     readAnimation(nullptr);
-    d = loadScan(ply, m);
-  } else {
-    throw std::runtime_error(manifest.string() + ": names neither a sculpt nor a ply");
+    return loadScan(ply, m);
   }
-  const double detailSeconds = since(t0);
-  const float specularScale = ew::bake::specularScale(d.table, manifest.string());  // checks the recipe's values
+  throw std::runtime_error(manifest.string() + ": names neither a sculpt nor a ply");
+}
 
-  auto t = Clock::now();
-  ew::bake::Reduction r = ew::bake::reduceMesh(d.mesh, triangles);
-  const double reduceSeconds = since(t);
-  glm::vec3 lo(1e30f), hi(-1e30f);
-  for (const ew::Vertex& v : d.mesh.vertices) lo = glm::min(lo, v.position), hi = glm::max(hi, v.position);
-  const float extent = glm::length(hi - lo);
-  reach = std::max(4.0f * r.relativeError * extent, 0.01f * extent);
-
-  t = Clock::now();
-  ew::bake::Atlas atlas = ew::bake::buildAtlas(r.mesh, texture, 4);
-  const ew::bake::AtlasCheck check = ew::bake::checkAtlas(atlas, texture, 4);
-  const double atlasSeconds = since(t);
-
-  // The poses before any file is written: a pose that folds the surface stops the bake here.
-  std::vector<ew::Keyframe> keyframes;
-  float largestMovement = 0.0f;
-  if (animation) {
-    keyframes = ew::bake::poseKeyframes(*animation, atlas.mesh, manifest.string() + ".animation");
-    for (const ew::Keyframe& k : keyframes)
-      for (size_t v = 0; v < k.vertices.size(); ++v)
-        largestMovement = std::max(largestMovement, glm::distance(k.vertices[v].position, atlas.mesh.vertices[v].position));
-  }
-
-  t = Clock::now();
-  const ew::bake::DetailSource src{&d.mesh, d.materials.empty() ? nullptr : &d.materials, &d.table};
-  const ew::bake::BakedMaps maps = ew::bake::bakeMaps(atlas.mesh, src, texture, reach, threads);
-  const double bakeSeconds = since(t);
-
-  // The map holds intensity / specularScale; the scene writes the scale into the material.
-  std::vector<float> specular = maps.specular;
-  for (float& s : specular) s /= specularScale;
-
-  t = Clock::now();
-  std::filesystem::create_directories(outDir);
-  std::string error;
-  const auto write = [&](const std::string& file, const std::vector<uint8_t>& bytes) {
-    if (!ew::writeFileAtomic(outDir / file, bytes, error)) throw std::runtime_error(error);
-  };
-  size_t mirrored = 0;
-  const ew::DdsImage normalMap = ew::bake::compressNormalMap(maps.normal, texture, threads, &mirrored);
-  write(name + "_normal.dds", ew::encodeDds(normalMap));
-  write(name + "_albedo.dds", ew::encodeDds(ew::bake::compressColour(maps.albedo, texture, true, threads)));
-  write(name + "_specular.dds", ew::encodeDds(ew::bake::compressGrey(specular, texture, threads)));
-  const double compressSeconds = since(t);
-
-  t = Clock::now();
-  const ew::bake::Fidelity fid = ew::bake::measureFidelity(d.mesh, atlas.mesh, normalMap, kFidelityPixels, threads);
-  const double fidelitySeconds = since(t);
-  {
-    ew::Image8 img{fid.width, fid.height, fid.rgba};
-    if (!ew::writeImage(outDir / (name + "_fidelity.png"), img, error)) throw std::runtime_error(error);
-  }
-
+// Everything one model's bake makes and measures, for its files and its figures.
+struct ModelBake {
+  std::string name;
+  int texture = 0;
+  Detailed detailed;
+  float reductionError = 0.0f, reach = 0.0f, specularScale = 1.0f, largestMovement = 0.0f;
+  ew::bake::Atlas atlas;  // its mesh moves into `low` once the maps are baked
+  ew::bake::AtlasCheck check;
+  ew::bake::BakedMaps maps;
+  size_t mirrored = 0;  // in the whole level 0, gutters included
+  ew::bake::Fidelity fidelity;
   ew::MeshFile low;
-  low.mesh = std::move(atlas.mesh);
-  // Last, once nothing needs the atlas' per-triangle charts any more: only the drawing order changes.
-  ew::bake::optimizeVertexCache(low.mesh);
-  low.bounds = ew::computeBoundingSphere(low.mesh.vertices);
-  if (animation) {
-    low.keyframes = std::move(keyframes);
-    // The sphere must hold every pose; a blend of two keys lies between them, so inside it too.
-    std::vector<ew::Vertex> all = low.mesh.vertices;
-    for (const ew::Keyframe& k : low.keyframes)
-      for (const ew::KeyVertex& v : k.vertices) all.push_back({v.position, {}, {}, {}});
-    low.bounds = ew::computeBoundingSphere(all);
-  }
-  write(name + ".ewmesh", ew::encodeMesh(low));
+  double detailSeconds = 0, reduceSeconds = 0, atlasSeconds = 0, bakeSeconds = 0, compressSeconds = 0, fidelitySeconds = 0;
+};
 
+// The reduced mesh, its atlas and its poses (a pose that folds the surface stops the bake here,
+// before any file is written); the keyframes go into b.low.
+void reduceAndLayOut(ModelBake& b, const nlohmann::json& m, const std::filesystem::path& manifest,
+                     const std::optional<ew::bake::Animation>& animation) {
+  auto t = Clock::now();
+  const ew::bake::Reduction r = ew::bake::reduceMesh(b.detailed.mesh, m.value("triangles", 50000u));
+  b.reduceSeconds = since(t);
+  b.reductionError = r.relativeError;
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (const ew::Vertex& v : b.detailed.mesh.vertices) lo = glm::min(lo, v.position), hi = glm::max(hi, v.position);
+  const float extent = glm::length(hi - lo);
+  b.reach = std::max(4.0f * r.relativeError * extent, 0.01f * extent);  // how far round the reduced surface the bake looks
+  t = Clock::now();
+  b.atlas = ew::bake::buildAtlas(r.mesh, b.texture, kGutter);
+  b.check = ew::bake::checkAtlas(b.atlas, b.texture, kGutter);
+  b.atlasSeconds = since(t);
+  if (!animation) return;
+  b.low.keyframes = ew::bake::poseKeyframes(*animation, b.atlas.mesh, manifest.string() + ".animation");
+  for (const ew::Keyframe& k : b.low.keyframes)
+    for (size_t v = 0; v < k.vertices.size(); ++v)
+      b.largestMovement = std::max(b.largestMovement, glm::distance(k.vertices[v].position, b.atlas.mesh.vertices[v].position));
+}
+
+// The maps, compressed and written, and the fidelity views of the normal map.
+void bakeAndWriteMaps(ModelBake& b, const std::filesystem::path& outDir, int threads) {
+  auto t = Clock::now();
+  const Detailed& d = b.detailed;
+  const ew::bake::DetailSource src{&d.mesh, d.materials.empty() ? nullptr : &d.materials, &d.table};
+  b.maps = ew::bake::bakeMaps(b.atlas.mesh, src, b.texture, b.reach, threads);
+  b.bakeSeconds = since(t);
+  // The map holds intensity / specularScale; the scene writes the scale into the material.
+  std::vector<float> specular = b.maps.specular;
+  for (float& s : specular) s /= b.specularScale;
+  t = Clock::now();
+  const ew::DdsImage normalMap = ew::bake::compressNormalMap(b.maps.normal, b.texture, threads, &b.mirrored);
+  writeOut(outDir, b.name + "_normal.dds", ew::encodeDds(normalMap));
+  writeOut(outDir, b.name + "_albedo.dds", ew::encodeDds(ew::bake::compressColour(b.maps.albedo, b.texture, true, threads)));
+  writeOut(outDir, b.name + "_specular.dds", ew::encodeDds(ew::bake::compressGrey(specular, b.texture, threads)));
+  b.compressSeconds = since(t);
+  t = Clock::now();
+  b.fidelity = ew::bake::measureFidelity(d.mesh, b.atlas.mesh, normalMap, kFidelityPixels, threads);
+  b.fidelitySeconds = since(t);
+  std::string error;
+  if (!ew::writeImage(outDir / (b.name + "_fidelity.png"), ew::Image8{b.fidelity.width, b.fidelity.height, b.fidelity.rgba}, error))
+    throw std::runtime_error(error);
+}
+
+// The reduced mesh as the renderer loads it: drawn in vertex-cache order (last, once nothing
+// needs the atlas' per-triangle charts any more), inside a sphere that holds every pose.
+void writeMesh(ModelBake& b, const std::filesystem::path& outDir) {
+  b.low.mesh = std::move(b.atlas.mesh);
+  ew::bake::optimizeVertexCache(b.low.mesh);
+  std::vector<ew::Vertex> all = b.low.mesh.vertices;
+  for (const ew::Keyframe& k : b.low.keyframes)  // a blend of two keys lies between them, so inside the sphere too
+    for (const ew::KeyVertex& v : k.vertices) all.push_back({v.position, {}, {}, {}});
+  b.low.bounds = ew::computeBoundingSphere(all);
+  writeOut(outDir, b.name + ".ewmesh", ew::encodeMesh(b.low));
+}
+
+nlohmann::json atlasFigures(const ModelBake& b) {
+  return {{"texelsPerMetre", b.atlas.texelsPerMetre},
+          {"stretchMin", b.atlas.minStretch},
+          {"stretchMax", b.atlas.maxStretch},
+          {"stretchMeasure", "texel area / (surface area * texelsPerMetre^2), over the triangles covering a texel or more"},
+          {"smallChartTexelShare", b.check.smallChartShare},
+          {"smallChart", "covering fewer than 256 texels (a 16x16 square)"}};
+}
+
+nlohmann::json figuresOf(const ModelBake& b) {
+  const Detailed& d = b.detailed;
   nlohmann::json views = nlohmann::json::array();
-  for (const ew::bake::ViewFidelity& v : fid.views) views.push_back(viewFigures(v));
-  nlohmann::json overall = viewFigures(fid.overall);
+  for (const ew::bake::ViewFidelity& v : b.fidelity.views) views.push_back(viewFigures(v));
+  nlohmann::json overall = viewFigures(b.fidelity.overall);
   overall.erase("direction");
   // One exponent for the whole model (the G-buffer's shininess comes from the material, the
   // intensity from the specular map): the mean of its materials', weighted by detailed vertices.
   double shininess = 0.0;
-  for (size_t v = 0; v < d.mesh.vertices.size(); ++v)
-    shininess += d.table[d.materials.empty() ? 0 : static_cast<size_t>(d.materials[v])].shininess;
+  for (size_t v = 0; v < d.mesh.vertices.size(); ++v) shininess += d.table[d.materials.empty() ? 0 : static_cast<size_t>(d.materials[v])].shininess;
   shininess /= static_cast<double>(std::max<size_t>(d.mesh.vertices.size(), 1));
+  const ew::bake::BakedMaps& maps = b.maps;
   nlohmann::json figures = {
-      {"name", name},
-      {"detailedTriangles", d.mesh.indices.size() / 3},
-      {"reducedTriangles", low.mesh.indices.size() / 3},
-      {"reductionError", r.relativeError},
-      {"charts", atlas.charts},
-      {"chartsGrown", atlas.grownCharts},
-      {"atlasUtilisation", check.utilisation},
-      {"atlasOverlappingTexels", check.overlappingTexels},
-      {"atlasGutterViolations", check.gutterViolations},
-      {"texture", texture},
-      {"rays", maps.rays},
-      {"shininess", std::round(shininess)},
-      {"specularScale", specularScale},
-      {"search",
-       {{"reach", reach},
-        {"missed", maps.missed},
-        {"missedFill", "from neighbouring texels, like the gutters"},
-        {"missedUnfilled", maps.missedUnfilled}}},
-      {"hitDistance",
-       {{"measure", "|detailed hit - reduced surface point| along the reduced normal, metres"},
-        {"median", maps.distance.median},
-        {"p95", maps.distance.p95},
-        {"max", maps.distance.max},
-        {"atLimit", maps.atLimit},
-        {"beyondHalfReach", maps.beyondHalfReach},
-        {"below", maps.below}}},
-      {"normalsMirrored", {{"charts", maps.mirrored}, {"wholeMap", mirrored}}},
+      {"name", b.name}, {"detailedTriangles", d.mesh.indices.size() / 3}, {"reducedTriangles", b.low.mesh.indices.size() / 3},
+      {"reductionError", b.reductionError}, {"charts", b.atlas.charts}, {"chartsGrown", b.atlas.grownCharts},
+      {"atlasUtilisation", b.check.utilisation}, {"atlasOverlappingTexels", b.check.overlappingTexels},
+      {"atlasGutterViolations", b.check.gutterViolations}, {"atlas", atlasFigures(b)}, {"texture", b.texture},
+      {"rays", maps.rays}, {"shininess", std::round(shininess)}, {"specularScale", b.specularScale},
+      {"search", {{"reach", b.reach}, {"missed", maps.missed}, {"missedFill", "from neighbouring texels, like the gutters"},
+                  {"missedUnfilled", maps.missedUnfilled}}},
+      {"hitDistance", {{"measure", "|detailed hit - reduced surface point| along the reduced normal, metres"},
+                       {"median", maps.distance.median}, {"p95", maps.distance.p95}, {"max", maps.distance.max},
+                       {"atLimit", maps.atLimit}, {"beyondHalfReach", maps.beyondHalfReach}, {"below", maps.below}}},
+      {"normalsMirrored", {{"charts", maps.mirrored}, {"wholeMap", b.mirrored}}},
       {"fidelity", {{"viewSide", kFidelityPixels}, {"overall", overall}, {"views", views}}}};
   // no times: the same inputs give the same bytes
-  if (animation) {
-    figures["keyframes"] = low.keyframes.size();
-    figures["animationPeriod"] = low.keyframes.back().time - low.keyframes.front().time;
-    figures["largestKeyframeMovement"] = largestMovement;
+  if (!b.low.keyframes.empty()) {
+    figures["keyframes"] = b.low.keyframes.size();
+    figures["animationPeriod"] = b.low.keyframes.back().time - b.low.keyframes.front().time;
+    figures["largestKeyframeMovement"] = b.largestMovement;
   }
-  const std::string text = figures.dump(2) + "\n";
-  write(name + ".bake.json", std::vector<uint8_t>(text.begin(), text.end()));
-  const ew::bake::ViewFidelity& all = fid.overall;
+  return figures;
+}
+
+void printSummary(const ModelBake& b, double seconds) {
+  const ew::bake::ViewFidelity& all = b.fidelity.overall;
+  const ew::bake::BakedMaps& maps = b.maps;
+  const char* name = b.name.c_str();
   std::printf("%s: normals off the detailed mesh over %zu views, mean/p95 %.1f/%.1f degrees with the map, %.1f/%.1f without; "
               "%zu + %zu silhouette pixels\n",
-              name.c_str(), fid.views.size(), all.withMap.mean, all.withMap.p95, all.withoutMap.mean, all.withoutMap.p95,
+              name, b.fidelity.views.size(), all.withMap.mean, all.withMap.p95, all.withoutMap.mean, all.withoutMap.p95,
               all.onlyDetailed, all.onlyReduced);
-  std::printf("%s: %zu -> %zu triangles, %d charts (%.0f%% used, %zu overlapping), %zu rays, %zu missed, "
-              "hit distance median/p95/max %.2f/%.2f/%.2f mm (%zu at the limit), %zu normals mirrored (%zu in charts), "
-              "%.1f s (detail %.1f, reduce %.1f, atlas %.1f, bake %.1f, compress %.1f)\n",
-              name.c_str(), d.mesh.indices.size() / 3, low.mesh.indices.size() / 3, atlas.charts, 100.0 * check.utilisation,
-              check.overlappingTexels, maps.rays, maps.missed, maps.distance.median * 1000.0,
-              maps.distance.p95 * 1000.0, maps.distance.max * 1000.0, maps.atLimit, mirrored, maps.mirrored, since(t0), detailSeconds,
-              reduceSeconds, atlasSeconds, bakeSeconds, compressSeconds);
-  std::printf("%s: fidelity check %.1f s\n", name.c_str(), fidelitySeconds);
+  std::printf("%s: %d charts (%.0f%% used, %zu overlapping, %zu gutter violations), stretch %.2f to %.2f, %.1f%% of texels in "
+              "small charts\n",
+              name, b.atlas.charts, 100.0 * b.check.utilisation, b.check.overlappingTexels, b.check.gutterViolations,
+              b.atlas.minStretch, b.atlas.maxStretch, 100.0 * b.check.smallChartShare);
+  std::printf("%s: %zu -> %zu triangles, %zu rays, %zu missed, hit distance median/p95/max %.2f/%.2f/%.2f mm (%zu at the limit), "
+              "%zu normals mirrored (%zu in charts), %.1f s (detail %.1f, reduce %.1f, atlas %.1f, bake %.1f, compress %.1f, "
+              "fidelity %.1f)\n",
+              name, b.detailed.mesh.indices.size() / 3, b.low.mesh.indices.size() / 3, maps.rays, maps.missed,
+              maps.distance.median * 1000.0, maps.distance.p95 * 1000.0, maps.distance.max * 1000.0, maps.atLimit, b.mirrored,
+              maps.mirrored, seconds, b.detailSeconds, b.reduceSeconds, b.atlasSeconds, b.bakeSeconds, b.compressSeconds,
+              b.fidelitySeconds);
+}
+
+int bakeModel(const std::filesystem::path& manifest, const std::filesystem::path& outDir, const std::filesystem::path& cache,
+              int threads) {
+  const auto t0 = Clock::now();
+  const nlohmann::json m = ew::bake::readJson(manifest);
+  ModelBake b;
+  b.name = m.value("name", manifest.stem().string());
+  b.texture = m.value("texture", 2048);
+  if (b.texture < 64 || b.texture > 8192 || (b.texture & (b.texture - 1)))
+    throw std::runtime_error(manifest.string() + ": texture must be a power of two from 64 to 8192");
+  std::optional<ew::bake::Animation> animation;
+  b.detailed = loadDetailed(m, manifest, cache, threads, animation);
+  b.detailSeconds = since(t0);
+  b.specularScale = ew::bake::specularScale(b.detailed.table, manifest.string());  // checks the recipe's values
+  reduceAndLayOut(b, m, manifest, animation);
+  std::filesystem::create_directories(outDir);
+  bakeAndWriteMaps(b, outDir, threads);
+  writeMesh(b, outDir);
+  const std::string text = figuresOf(b).dump(2) + "\n";
+  writeOut(outDir, b.name + ".bake.json", std::vector<uint8_t>(text.begin(), text.end()));
+  printSummary(b, since(t0));
   return 0;
 }
 
