@@ -23,7 +23,8 @@ foreach(model raptor anubis pedestal dragon)
     list(APPEND inputs ${DRAGON_PLY})
   endif()
   set(outputs ${ASSET_OUT}/${model}.ewmesh ${ASSET_OUT}/${model}_normal.dds ${ASSET_OUT}/${model}_albedo.dds
-              ${ASSET_OUT}/${model}_specular.dds ${ASSET_OUT}/${model}.bake.json ${ASSET_OUT}/${model}_fidelity.png)
+              ${ASSET_OUT}/${model}_specular.dds ${ASSET_OUT}/${model}.bake.json ${ASSET_OUT}/${model}_fidelity.png
+              ${ASSET_OUT}/${model}_atlas.png)
   add_custom_command(OUTPUT ${outputs}
     COMMAND edelweiss-bake model ${manifest} --out ${ASSET_OUT} --cache ${ASSET_CACHE}
     DEPENDS edelweiss-bake ${inputs}

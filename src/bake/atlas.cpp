@@ -728,4 +728,34 @@ AtlasCheck checkAtlas(const Atlas& atlas, int size, int gutter) {
   return r;
 }
 
+std::vector<uint8_t> atlasPicture(const Atlas& atlas, const std::vector<uint8_t>& rgba, int size) {
+  const size_t n = static_cast<size_t>(size);
+  std::vector<int> owner(n * n, -1);
+  const MeshData& m = atlas.mesh;
+  const auto corner = [&](size_t t, size_t k) { return m.vertices[m.indices[t * 3 + k]].uv * static_cast<float>(size); };
+  for (size_t t = 0; t < m.indices.size() / 3; ++t)
+    rasterise(corner(t, 0), corner(t, 1), corner(t, 2), size, -1e-3f,
+              [&](int x, int y, glm::vec3) { owner[static_cast<size_t>(y) * n + static_cast<size_t>(x)] = atlas.chartOfTriangle[t]; });
+  const auto at = [&](int x, int y) { return x < 0 || y < 0 || x >= size || y >= size ? -1 : owner[static_cast<size_t>(y) * n + static_cast<size_t>(x)]; };
+  const size_t half = n / 2;
+  std::vector<uint8_t> out(half * half * 4, 255);
+  for (size_t y = 0; y < half; ++y)
+    for (size_t x = 0; x < half; ++x) {
+      glm::vec3 colour(0.0f);
+      bool inside = false, edge = false;
+      for (int k = 0; k < 4; ++k) {
+        const int tx = static_cast<int>(x * 2) + (k & 1), ty = static_cast<int>(y * 2) + (k >> 1);
+        const uint8_t* p = &rgba[(static_cast<size_t>(ty) * n + static_cast<size_t>(tx)) * 4];
+        colour += glm::vec3(p[3], p[1], 255.0f) * 0.25f;  // DXT5_NM: x in alpha, y in green; z shown full
+        const int c = at(tx, ty);
+        inside = inside || c >= 0;
+        edge = edge || (c >= 0 && (at(tx + 1, ty) != c || at(tx - 1, ty) != c || at(tx, ty + 1) != c || at(tx, ty - 1) != c));
+      }
+      if (edge) colour = glm::vec3(0.0f);
+      else if (!inside) colour *= 0.45f;
+      for (size_t c = 0; c < 3; ++c) out[(y * half + x) * 4 + c] = static_cast<uint8_t>(std::lround(colour[static_cast<glm::length_t>(c)]));
+    }
+  return out;
+}
+
 }  // namespace ew::bake

@@ -56,6 +56,11 @@ struct AtlasCheck {
 // included).
 AtlasCheck checkAtlas(const Atlas& atlas, int size, int gutter);
 
+// A picture of the layout for people: `rgba`, the normal map's level 0 decoded (size x size),
+// as colours at half size, dimmed outside the charts, every chart's outline black. RGBA, rows
+// as the texture's.
+std::vector<uint8_t> atlasPicture(const Atlas& atlas, const std::vector<uint8_t>& rgba, int size);
+
 // Calls fn(x, y, barycentric) for every texel centre inside the triangle (uv in texels) whose
 // barycentric coordinates are all >= eps: a small positive eps counts only clear interiors
 // (for overlap tests), a small negative one also takes centres on the edges (for baking).

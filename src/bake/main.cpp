@@ -3,8 +3,9 @@
 // sculpts (or reads the PLY of) the detailed mesh, reduces it, lays out its atlas, bakes the
 // normal, albedo and specular maps from the detailed surface, poses the keyframes its
 // "animation" section describes (src/bake/poses.hpp), and writes NAME.ewmesh,
-// NAME_normal.dds, NAME_albedo.dds, NAME_specular.dds, NAME.bake.json (the figures) and
-// NAME_fidelity.png (the fidelity views, src/bake/fidelity.hpp);
+// NAME_normal.dds, NAME_albedo.dds, NAME_specular.dds, NAME.bake.json (the figures),
+// NAME_fidelity.png (the fidelity views, src/bake/fidelity.hpp) and NAME_atlas.png (the charts
+// over the normal map, src/bake/atlas.hpp);
 //   edelweiss-bake material assets/materials/floor.json --out DIR
 // makes a room material's albedo, normal, height and specular maps (src/bake/materials.hpp);
 //   edelweiss-bake scene assets/scene.json --models DIR --out DIR/museum.gltf
@@ -163,10 +164,13 @@ void bakeAndWriteMaps(ModelBake& b, const std::filesystem::path& outDir, int thr
   writeOut(outDir, b.name + "_albedo.dds", ew::encodeDds(ew::bake::compressColour(b.maps.albedo, b.texture, true, threads)));
   writeOut(outDir, b.name + "_specular.dds", ew::encodeDds(ew::bake::compressGrey(specular, b.texture, threads)));
   b.compressSeconds = since(t);
+  std::string error;
+  const std::vector<uint8_t> level0 = ew::bake::decompressLevel(normalMap, 0);
+  if (!ew::writeImage(outDir / (b.name + "_atlas.png"), ew::Image8{b.texture / 2, b.texture / 2, ew::bake::atlasPicture(b.atlas, level0, b.texture)}, error))
+    throw std::runtime_error(error);
   t = Clock::now();
   b.fidelity = ew::bake::measureFidelity(d.mesh, b.atlas.mesh, normalMap, kFidelityPixels, threads);
   b.fidelitySeconds = since(t);
-  std::string error;
   if (!ew::writeImage(outDir / (b.name + "_fidelity.png"), ew::Image8{b.fidelity.width, b.fidelity.height, b.fidelity.rgba}, error))
     throw std::runtime_error(error);
 }

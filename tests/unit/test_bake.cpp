@@ -355,6 +355,27 @@ TEST(Atlas, CheckCountsGutterViolationsOverlapsAndSmallCharts) {
   EXPECT_NEAR(c.utilisation, static_cast<float>(c.coveredTexels) / (size * size), 1e-6f);
 }
 
+// The layout picture: the map's colour at half size inside a chart, dimmed outside, the chart's
+// outline black.
+TEST(Atlas, PictureShowsTheMapInsideChartsAndTheirOutlines) {
+  const int size = 64;
+  Atlas a;
+  a.charts = 1;
+  a.chartOfTriangle = {0};
+  for (glm::vec2 p : {glm::vec2(8, 8), glm::vec2(8, 56), glm::vec2(56, 8)})
+    a.mesh.vertices.push_back({glm::vec3(0), glm::vec3(0, 0, 1), glm::vec4(1, 0, 0, 1), p / static_cast<float>(size)});
+  a.mesh.indices = {0, 1, 2};
+  std::vector<uint8_t> map(static_cast<size_t>(size * size) * 4);
+  for (size_t i = 0; i < map.size(); i += 4) map[i] = 255, map[i + 1] = 100, map[i + 2] = 0, map[i + 3] = 200;
+  const std::vector<uint8_t> pic = atlasPicture(a, map, size);
+  ASSERT_EQ(pic.size(), static_cast<size_t>(32 * 32 * 4));
+  const auto px = [&](int x, int y) { return glm::ivec3(pic[static_cast<size_t>(y * 32 + x) * 4], pic[static_cast<size_t>(y * 32 + x) * 4 + 1], pic[static_cast<size_t>(y * 32 + x) * 4 + 2]); };
+  EXPECT_EQ(px(8, 8), glm::ivec3(200, 100, 255)) << "inside: x from alpha, y from green";
+  EXPECT_EQ(px(30, 30), glm::ivec3(90, 45, 115)) << "outside, dimmed";
+  EXPECT_EQ(px(4, 10), glm::ivec3(0)) << "on the left edge";
+  EXPECT_EQ(px(10, 4), glm::ivec3(0)) << "on the top edge";
+}
+
 // The cache order draws the same triangles, each with its winding, over the same vertices, and
 // shades fewer vertices: counted with a FIFO cache of 16 and with Mesa's vertex splitter (runs of
 // 1023 indices, a direct-mapped cache of 256, index mod 256), the one llvmpipe uses.
